@@ -1,0 +1,20 @@
+# SPDX-License-Identifier: Apache-2.0
+# Every dependency comes from a Debian package installed by scripts/install-deps.
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(spdlog REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(CycloneDDS REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)     # Debian 12 ships no CMake config
+pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
+pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+if(TORSION_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(TORSION_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()

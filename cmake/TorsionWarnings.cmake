@@ -1,0 +1,8 @@
+# SPDX-License-Identifier: Apache-2.0
+# One interface target carries the project's warning flags; every torsion target links it.
+add_library(torsion_warnings INTERFACE)
+target_compile_options(torsion_warnings INTERFACE
+  $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
+                            -Wcast-align -Woverloaded-virtual -Wnull-dereference>
+  $<$<COMPILE_LANGUAGE:C>:-Wall -Wextra>
+  $<$<BOOL:${TORSION_WERROR}>:-Werror>)

@@ -1,0 +1,84 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "config/json_reader.hpp"
+
+#include <gtest/gtest.h>
+
+using torsion::config::ObjectReader;
+using torsion::config::Problems;
+using torsion::config::Range;
+
+namespace {
+nlohmann::json doc(const char* text) { return nlohmann::json::parse(text); }
+}  // namespace
+
+TEST(JsonReader, ReadsTypedValuesAndKeepsDefaults) {
+  const auto j = doc(R"({"rate_hz": 48000, "name": "a", "on": true})");
+  Problems problems;
+  ObjectReader r(j, "", problems);
+  double rate = 0;
+  std::string name;
+  bool on = false;
+  int absent = 7;
+  r.required("rate_hz", rate, Range::positive());
+  r.optional("name", name);
+  r.optional("on", on);
+  r.optional("absent", absent);
+  r.finish();
+  EXPECT_TRUE(problems.empty()) << problems.format("t");
+  EXPECT_EQ(rate, 48000);
+  EXPECT_EQ(name, "a");
+  EXPECT_TRUE(on);
+  EXPECT_EQ(absent, 7);
+}
+
+TEST(JsonReader, CollectsEveryProblemWithItsPointer) {
+  const auto j = doc(R"({"sources": [{"sample_rate_hz": -1, "bogus": 1, "name": 3}], "n": 1.5})");
+  Problems problems;
+  ObjectReader root(j, "", problems);
+  const auto* sources = root.array("sources", true);
+  ASSERT_NE(sources, nullptr);
+  ObjectReader s((*sources)[0], "/sources/0", problems);
+  double rate = 1;
+  std::string name;
+  s.required("sample_rate_hz", rate, Range::positive());
+  s.optional("name", name);
+  s.finish();
+  int n = 0;
+  root.optional("n", n);
+  double missing = 0;
+  root.required("missing", missing);
+  root.finish();
+  ASSERT_EQ(problems.size(), 5u) << problems.format("t");
+  const auto& l = problems.list();
+  EXPECT_EQ(l[0].pointer, "/sources/0/sample_rate_hz");
+  EXPECT_NE(l[0].message.find("> 0"), std::string::npos);
+  EXPECT_EQ(l[1].pointer, "/sources/0/name");
+  EXPECT_EQ(l[2].pointer, "/sources/0/bogus");
+  EXPECT_EQ(l[2].message, "unknown key");
+  EXPECT_EQ(l[3].pointer, "/n");
+  EXPECT_EQ(l[4].pointer, "/missing");
+  EXPECT_EQ(rate, 1) << "a rejected value leaves the default";
+}
+
+TEST(JsonReader, EnumsCommentsAndEscapedPointers) {
+  enum class Race { inner, outer };
+  const auto j = doc(R"({"race": "cage", "a/b": 1, "k_comment": "source: Harris 2006", "comment": ["x"]})");
+  Problems problems;
+  ObjectReader r(j, "", problems);
+  Race race = Race::inner;
+  r.optional_enum("race", race, {{"inner", Race::inner}, {"outer", Race::outer}});
+  r.finish();
+  ASSERT_EQ(problems.size(), 2u) << problems.format("t");
+  EXPECT_EQ(problems.list()[0].pointer, "/race");
+  EXPECT_NE(problems.list()[0].message.find("\"inner\", \"outer\""), std::string::npos);
+  EXPECT_EQ(problems.list()[1].pointer, "/a~1b");
+  EXPECT_THROW(problems.throw_if_any("cfg.json"), torsion::config::ConfigError);
+}
+
+TEST(JsonReader, SyntaxErrorsAreProblemsNotExceptions) {
+  Problems problems;
+  const auto j = torsion::config::parse_document("{\"a\": ", problems);
+  EXPECT_TRUE(j.is_null());
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems.list()[0].message.find("not valid JSON"), std::string::npos);
+}
