@@ -1,2 +1,2 @@
 # SPDX-License-Identifier: Apache-2.0
-# Owned by the model part: torsion_core_module(model <sources>) and its PUBLIC dependencies.
+torsion_core_module(model kinematics.cpp)
