@@ -6,6 +6,8 @@ function(torsion_add_source_plugin name)
   cmake_parse_arguments(P "" "" "SOURCES;LIBS" ${ARGN})
   add_library(torsion-source-${name} MODULE ${P_SOURCES})
   target_link_libraries(torsion-source-${name} PRIVATE ${P_LIBS} torsion_warnings)
+  # A module exports only its entry point, not the libcore it links statically.
+  target_link_options(torsion-source-${name} PRIVATE -Wl,--exclude-libs,ALL)
   target_include_directories(torsion-source-${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
   set_target_properties(torsion-source-${name} PROPERTIES
     PREFIX "lib" OUTPUT_NAME "torsion-source-${name}"

@@ -1,0 +1,76 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// What the pipeline needs from the daemon config, typed, with the run-time knobs that the config
+// document does not (yet) expose. Built from app::DaemonConfig by from_daemon_config()
+// (daemon_config_adapter.cpp), or directly by tests and benchmarks.
+
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "diag/chain_params.hpp"
+#include "diag/health_monitor.hpp"
+#include "diag/machine_config.hpp"
+#include "encoder/encoder_config.hpp"
+#include "io/ring_config.hpp"
+#include "io/window_scheduler.hpp"
+
+namespace torsion::daemon::app {
+struct DaemonConfig;
+}
+
+namespace torsion::daemon::pipeline {
+
+enum class ChannelInput { encoder_ticks, ias };
+
+struct SourceSpec {
+  std::string name;
+  std::string plugin;
+  nlohmann::json options = nlohmann::json::object();
+  std::string options_pointer;  // where the options sit in the config document, for messages
+};
+
+struct ChannelSpec {
+  std::string name;
+  std::size_t source = 0;          // index into PipelineConfig::sources
+  std::uint32_t source_channel = 0;
+  ChannelInput input = ChannelInput::encoder_ticks;
+  encoder::EncoderConfig encoder;
+  io::RingConfig ring;
+  io::WindowConfig window;
+  diag::MachineConfig machine;
+  diag::ChainParams chain;
+  diag::HealthMonitorParams diagnosis;
+  std::string pointer;             // "/channels/N", for messages
+};
+
+struct Timing {
+  std::uint32_t read_timeout_ms = 50;          // longest a plugin read() may wait
+  std::chrono::milliseconds stall_after{2000}; // no data this long: source and channels "stalled"
+  std::chrono::milliseconds stats_period{250}; // how often plugin stats() are polled
+  std::chrono::milliseconds restart_backoff_min{500};  // after E_IO: first retry delay (doubles)
+  std::chrono::milliseconds restart_backoff_max{30000};
+  std::chrono::milliseconds stop_grace{3000};  // stop(): wait this long for a thread, then abandon it
+  std::chrono::microseconds idle_sleep{1000};  // analysis thread, all rings empty
+  std::size_t read_batch = 2048;               // samples per plugin read()
+  std::size_t pop_batch = 4096;                // samples per ring pop
+  std::size_t result_ring_capacity = 16;       // AnalysisRecords per channel (power of two)
+};
+
+struct PipelineConfig {
+  std::string plugin_dir;  // "" = default_plugin_dir()
+  std::string data_dir;    // passed to plugins (default paths such as the gearbox config)
+  std::vector<SourceSpec> sources;
+  std::vector<ChannelSpec> channels;
+  Timing timing;
+};
+
+// Typed view of the daemon document. Sections that F's build keeps as raw JSON are parsed here with
+// their owners' parse functions; every problem is thrown at once as config::ConfigError.
+PipelineConfig from_daemon_config(const app::DaemonConfig& cfg);
+
+}  // namespace torsion::daemon::pipeline

@@ -1,0 +1,75 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// Analysis → publisher: fixed-size AnalysisRecords, one SPSC ring per channel (each analysis thread
+// is the single producer of its channel's ring) behind one consumer-side facade, so the publisher
+// (the single consumer) drains every channel with try_pop(). A full channel ring refuses the new
+// record (drop_newest); the drop is counted in that channel's status as "result_ring_full".
+
+#include <array>
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "diag/window_result.hpp"
+#include "io/spsc_ring.hpp"
+
+namespace torsion::daemon::pipeline {
+
+inline constexpr std::size_t kRecordNameLength = 32;  // app::kMaxNameLength
+
+// A health state change confirmed by diag::HealthMonitor on this window.
+struct AlarmEvent {
+  bool present = false;
+  diag::DiagnosisState previous = diag::DiagnosisState::unknown;
+  diag::DiagnosisState state = diag::DiagnosisState::unknown;
+  double confidence = 0.0;                // of the new state, [0, 1]
+  std::uint32_t windows_confirming = 0;   // windows that agreed before the change (hysteresis)
+  std::uint64_t alarm_index = 0;          // 1-based, alarms raised on this channel since start
+};
+
+struct AnalysisRecord {
+  std::uint32_t channel_index = 0;                        // index into the config's channels
+  std::array<char, kRecordNameLength + 1> channel_name{}; // NUL-terminated
+  std::uint64_t window_index = 0;       // 1-based, windows analysed on this channel since start
+  std::int64_t window_start_ns = 0;     // CLOCK_REALTIME of the window's first / last sample
+  std::int64_t window_end_ns = 0;
+  std::int64_t analyzed_ns = 0;         // CLOCK_REALTIME when the chain finished
+  std::uint64_t first_sample_index = 0; // io::Sample::index range (angle index for encoder input)
+  std::uint64_t last_sample_index = 0;
+  std::uint32_t window_flags = 0;       // io::WindowFlag bits (flag policy)
+  std::uint64_t gap_samples = 0;        // samples missing inside the window (flag policy)
+  double revolutions = 0.0;             // window length in carrier revolutions (0 = unknown)
+  double mean_speed_rad_s = 0.0;        // mean IAS over the window
+  double latency_ms = 0.0;              // window complete → record pushed
+  diag::DiagnosisState health = diag::DiagnosisState::unknown;  // hysteresis-filtered state after this window
+  diag::WindowResult result;            // the chain's output for this window
+  AlarmEvent alarm;
+};
+static_assert(std::is_trivially_copyable_v<AnalysisRecord>);
+
+class ResultRing {
+ public:
+  ResultRing(std::size_t channels, std::size_t capacity_per_channel);
+
+  // ---- producer side (analysis thread of `channel` only) ----
+  // false when the channel's ring is full (record dropped and counted).
+  bool push(std::size_t channel, const AnalysisRecord& record) noexcept;
+
+  // ---- consumer side (the publisher thread only) ----
+  // Takes the next record of any channel (round robin, so a busy channel cannot starve others).
+  bool try_pop(AnalysisRecord& out) noexcept;
+
+  // ---- any thread ----
+  [[nodiscard]] std::size_t channels() const noexcept { return rings_.size(); }
+  [[nodiscard]] std::uint64_t dropped(std::size_t channel) const noexcept;
+  [[nodiscard]] std::uint64_t pushed(std::size_t channel) const noexcept;
+  [[nodiscard]] std::size_t size_approx() const noexcept;
+
+ private:
+  std::vector<std::unique_ptr<io::SpscRing<AnalysisRecord>>> rings_;
+  std::size_t next_ = 0;  // consumer's round-robin position
+};
+
+}  // namespace torsion::daemon::pipeline

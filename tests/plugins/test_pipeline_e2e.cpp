@@ -1,0 +1,92 @@
+// SPDX-License-Identifier: Apache-2.0
+// End to end without DDS: the simulator plugin (virtual gearbox with a seeded fault) → acquisition
+// ring → eq. 40 → windows → the real diagnostic chain → health monitor → result ring.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include "pipeline_test_util.hpp"
+
+using namespace torsion::daemon::pipeline;
+using namespace torsion::daemon::pipeline::testing;
+using namespace std::chrono_literals;
+using torsion::diag::DiagnosisState;
+
+namespace {
+
+// The shipped default (configs/torsiond.json): paper gearbox, 5000-line encoder, planet bearing.
+PipelineConfig paper_config(const std::string& fault) {
+  PipelineConfig cfg;
+  cfg.plugin_dir = TORSION_PLUGIN_BUILD_DIR;
+  cfg.data_dir = TORSION_SOURCE_DIR;
+  cfg.sources = {source("sim0", "simulator", {{"mode", "free_running"}, {"fault", fault}, {"seed", 7}})};
+  ChannelSpec c = channel("carrier", 0, ChannelInput::encoder_ticks, 65536, 32768);
+  c.ring.capacity = 1 << 20;
+  c.ring.overrun = torsion::io::OverrunPolicy::drop_newest;  // free-running: the source must not outrun us silently
+  c.machine.rotating_race = torsion::diag::RotatingRace::outer;
+  c.machine.bearing.rolling_elements = 8;
+  c.machine.bearing.element_diameter_m = 0.01;
+  c.machine.bearing.pitch_diameter_m = 0.07;
+  c.machine.has_gearbox = true;
+  c.machine.gearbox.teeth = {21, 39, 99};
+  c.machine.gearbox.planets = 3;
+  c.machine.gearbox.carrier_speed_hz = 4.377;
+  c.diagnosis.use_baseline = false;  // a faulty machine from the start: judge absolute scores
+  c.diagnosis.hysteresis_windows = 3;
+  cfg.channels = {c};
+  return cfg;
+}
+
+struct Outcome {
+  std::vector<DiagnosisState> per_window;
+  DiagnosisState health = DiagnosisState::unknown;
+  std::size_t alarm_window = 0;  // window index of the first alarm to a fault (0: none)
+  StatusSnapshot status;
+};
+
+Outcome run(const std::string& fault, std::size_t windows) {
+  Pipeline p(paper_config(fault));
+  p.start();
+  Outcome o;
+  AnalysisRecord r;
+  const auto end = std::chrono::steady_clock::now() + 240s;
+  while (o.per_window.size() < windows && std::chrono::steady_clock::now() < end) {
+    if (!p.results().try_pop(r)) {
+      std::this_thread::sleep_for(10ms);
+      continue;
+    }
+    o.per_window.push_back(r.result.diagnosis.state);
+    o.health = r.health;
+    if (r.alarm.present && r.alarm.state != DiagnosisState::healthy && o.alarm_window == 0) o.alarm_window = r.window_index;
+  }
+  o.status = p.status();
+  p.stop();
+  return o;
+}
+
+}  // namespace
+
+TEST(PipelineEndToEnd, InnerRaceFaultIsDiagnosedWithinBoundedWindows) {
+  constexpr std::size_t kWindows = 8;
+  const Outcome o = run("inner", kWindows);
+  ASSERT_EQ(o.per_window.size(), kWindows) << o.status.summary();
+  std::size_t inner = 0;
+  for (const auto s : o.per_window) inner += s == DiagnosisState::inner_race ? 1 : 0;
+  EXPECT_GE(inner, kWindows / 2) << o.status.summary();
+  EXPECT_EQ(o.health, DiagnosisState::inner_race) << o.status.summary();
+  EXPECT_GE(o.alarm_window, 3U);  // hysteresis: not before 3 agreeing windows
+  EXPECT_LE(o.alarm_window, kWindows);
+  EXPECT_EQ(o.status.total_drops(), 0U);
+  const ChannelStatus& c = find_channel(o.status, "carrier");
+  EXPECT_EQ(c.windows_skipped, 0U);
+  EXPECT_EQ(c.gaps, 0U);
+}
+
+TEST(PipelineEndToEnd, HealthyGearboxRaisesNoFaultAlarm) {
+  constexpr std::size_t kWindows = 6;
+  const Outcome o = run("none", kWindows);
+  ASSERT_EQ(o.per_window.size(), kWindows) << o.status.summary();
+  EXPECT_EQ(o.alarm_window, 0U) << o.status.summary();
+  EXPECT_NE(o.health, DiagnosisState::inner_race);
+}
