@@ -4,4 +4,3 @@
 torsion_add_source_plugin(counter_card
   SOURCES counter_card_source.cpp
   LIBS torsion_source torsion_io)
-# Export only torsion_source_entry: symbols of the static libcore archives stay inside the module.

@@ -3,4 +3,3 @@
 torsion_add_source_plugin(replay
   SOURCES replay_source.cpp
   LIBS torsion_source torsion_signal)
-# Export only torsion_source_entry: symbols of the static libcore archives stay inside the module.

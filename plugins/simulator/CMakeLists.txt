@@ -3,4 +3,3 @@
 torsion_add_source_plugin(simulator
   SOURCES simulator_source.cpp simulator_options.cpp
   LIBS torsion_source torsion_model torsion_encoder torsion_io Threads::Threads)
-# Export only torsion_source_entry: symbols of the static libcore archives stay inside the module.
