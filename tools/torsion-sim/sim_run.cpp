@@ -1,0 +1,128 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "sim_run.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <numbers>
+#include <stdexcept>
+#include <vector>
+
+#include "sim_output.hpp"
+
+#ifdef TORSION_SIM_HAVE_ENCODER
+#include "encoder/virtual_encoder.hpp"
+#endif
+
+namespace torsion::sim {
+
+namespace {
+void draw_progress(const std::string& label, double done_s, double total_s, double wall_s) {
+  const int width = 30;
+  const double frac = total_s > 0 ? std::min(done_s / total_s, 1.0) : 1.0;
+  const int filled = static_cast<int>(frac * width);
+  std::string bar(static_cast<std::size_t>(filled), '#');
+  bar.resize(width, ' ');
+  std::fprintf(stderr, "\r%s[%s] %3d%%  %.1f/%.1f s  %.1fx real time ", label.c_str(), bar.c_str(),
+               static_cast<int>(frac * 100), done_s, total_s, wall_s > 0 ? done_s / wall_s : 0.0);
+  std::fflush(stderr);
+}
+}  // namespace
+
+RunSummary run_simulation(const model::GearboxConfig& config, const RunOptions& o) {
+  model::GearboxSimulator sim(config, o.seed);
+  RunSummary r;
+  r.startup_s = sim.stats().startup_wall_s;
+  r.time_step_s = sim.stats().time_step_s;
+  r.highest_mode_hz = sim.stats().highest_mode_hz;
+  const double fs = sim.sample_rate_hz();
+  const auto total = static_cast<std::uint64_t>(std::llround(o.seconds * fs));
+
+  std::unique_ptr<IasWriter> writer;
+  if (!o.out.empty()) writer = std::make_unique<IasWriter>(o.out, fs);
+  std::FILE* edges = nullptr;
+#ifdef TORSION_SIM_HAVE_ENCODER
+  std::unique_ptr<encoder::VirtualEncoder> enc;
+  if (!o.edges.empty()) {
+    encoder::EncoderConfig ec;
+    ec.lines_per_rev = o.encoder_lines;
+    ec.counter_clock_hz = o.counter_clock_hz;
+    ec.nominal_shaft_hz = sim.stats().static_speed_rad_s / (2 * std::numbers::pi);
+    if (auto warn = encoder::check_counter_clock(ec)) std::fprintf(stderr, "torsion-sim: warning: %s\n", warn->c_str());
+    enc = std::make_unique<encoder::VirtualEncoder>(ec);
+    edges = std::fopen(o.edges.c_str(), "w");
+    if (edges == nullptr) throw std::runtime_error("cannot write '" + o.edges + "'");
+    std::fprintf(edges, "# lines_per_rev=%u counter_clock_hz=%.0f\nedge_index,line,latch,ticks\n", o.encoder_lines,
+                 o.counter_clock_hz);
+  }
+#else
+  if (!o.edges.empty()) throw std::runtime_error("--edges: this torsion-sim was built without libcore/encoder");
+#endif
+
+  // Moments about the static speed (deviations are small: no cancellation).
+  const double ref = sim.stats().static_speed_rad_s;
+  double s1 = 0, s2 = 0, s3 = 0, s4 = 0, lo = 1e300, hi = -1e300;
+  const std::uint64_t rhs0 = sim.stats().rhs_evals;
+  std::vector<model::CarrierSample> buf(std::min<std::uint64_t>(4000, std::max<std::uint64_t>(total, 1)));
+  const auto t0 = std::chrono::steady_clock::now();
+  std::uint64_t done = 0;
+  auto last_draw = t0;
+  while (done < total) {
+    const auto n = static_cast<std::size_t>(std::min<std::uint64_t>(buf.size(), total - done));
+    buf.resize(n);
+    sim.produce(buf);
+    for (const auto& x : buf) {
+      const double d = x.speed_rad_s - ref;
+      s1 += d;
+      s2 += d * d;
+      s3 += d * d * d;
+      s4 += d * d * d * d;
+      lo = std::min(lo, x.speed_rad_s);
+      hi = std::max(hi, x.speed_rad_s);
+    }
+    if (writer) writer->write(buf);
+#ifdef TORSION_SIM_HAVE_ENCODER
+    if (enc) {
+      for (const auto& x : buf) {
+        enc->push(encoder::CarrierState{x.t_s, x.angle_rad, x.speed_rad_s}, [&](const encoder::EncoderEdge& e) {
+          std::fprintf(edges, "%llu,%u,%u,%u\n", static_cast<unsigned long long>(e.edge_index), e.line, e.latch, e.ticks);
+        });
+      }
+      r.edges = enc->edges();
+    }
+#endif
+    done += n;
+    const auto now = std::chrono::steady_clock::now();
+    if (o.progress && (now - last_draw > std::chrono::milliseconds(200) || done == total)) {
+      draw_progress(o.label, static_cast<double>(done) / fs, o.seconds,
+                    std::chrono::duration<double>(now - t0).count());
+      last_draw = now;
+    }
+  }
+  if (o.progress) std::fprintf(stderr, "\n");
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (writer) writer->close();
+  if (edges != nullptr && std::fclose(edges) != 0) throw std::runtime_error("write failed on '" + o.edges + "'");
+  r.samples = total;
+  r.simulated_s = static_cast<double>(total) / fs;
+  r.realtime_factor = r.wall_s > 0 ? r.simulated_s / r.wall_s : 0;
+  r.rhs_evals_per_sim_s =
+      r.simulated_s > 0 ? static_cast<double>(sim.stats().rhs_evals - rhs0) / r.simulated_s : 0;
+  if (total > 0) {
+    const double n = static_cast<double>(total);
+    const double m = s1 / n;
+    const double c2 = s2 / n - m * m;
+    const double c4 = s4 / n - 4 * m * s3 / n + 6 * m * m * s2 / n - 3 * m * m * m * m;
+    r.mean_carrier_speed_rad_s = ref + m;
+    r.rms_deviation_rad_s = std::sqrt(std::max(c2, 0.0));
+    r.kurtosis_raw = c2 > 0 ? c4 / (c2 * c2) : 0;
+    r.peak_to_peak_rad_s = hi - lo;
+  }
+  r.frequencies = model::planetary_frequencies(config.teeth, config.bearing.geometry,
+                                               r.mean_carrier_speed_rad_s / (2 * std::numbers::pi));
+  return r;
+}
+
+}  // namespace torsion::sim
