@@ -46,6 +46,5 @@ if(TORSION_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 
-install(FILES configs/torsiond.json DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/torsion)
 install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/torsion/configs)
 include(TorsionPackaging)

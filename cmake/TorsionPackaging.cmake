@@ -1,13 +1,55 @@
 # SPDX-License-Identifier: Apache-2.0
-# `cpack -G DEB` in the build tree makes a .deb with binaries, plugins, the unit and the config.
+# Install layout and the Debian package (`cpack -G DEB` in the build tree).
+#
+#   <prefix>/bin/torsiond, torsion-*              daemon/app, tools/*
+#   <libdir>/torsion/plugins/libtorsion-source-*.so   plugins/CMakeLists.txt
+#   <prefix>/lib/systemd/system/torsiond.service  systemd/CMakeLists.txt
+#   <sysconfdir>/torsion/torsiond.json            the default config (below); /etc for prefix /usr
+#   <datadir>/torsion/configs/                    example configs
+#   <docdir>/                                     docs/*.md
+#
+# GNUInstallDirs maps sysconfdir to /etc only in its FULL form (and only for prefix /usr), so the
+# config is installed to CMAKE_INSTALL_FULL_SYSCONFDIR — the same path torsiond and the unit use by
+# default. The paths compiled into torsiond and the unit come from CMAKE_INSTALL_PREFIX, so the
+# package is built for that same prefix: configure with -DCMAKE_INSTALL_PREFIX=/usr for a system
+# package (/usr/bin, /etc/torsion); the default /usr/local gives a coherent /usr/local package.
+set(TORSION_CONFIG_INSTALL_DIR ${CMAKE_INSTALL_FULL_SYSCONFDIR}/torsion)
+install(FILES ${PROJECT_SOURCE_DIR}/configs/torsiond.json DESTINATION ${TORSION_CONFIG_INSTALL_DIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR} FILES_MATCHING PATTERN "*.md")
+
 set(CPACK_PACKAGE_NAME torsion)
 set(CPACK_PACKAGE_VENDOR "torsion developers")
 set(CPACK_PACKAGE_CONTACT "torsion developers <torsion@localhost>")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${PROJECT_DESCRIPTION}")
-set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS OFF)
-set(CPACK_DEBIAN_PACKAGE_DEPENDS
-    "libfftw3-double3, libfftw3-single3, libspdlog1.10, libsystemd0, libsndfile1, libmatio11, cyclonedds-tools | libddsc0debian")
-set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
-set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_PACKAGE_DESCRIPTION "torsiond watches planetary gearboxes for planet-bearing faults through the \
+torsional vibration of the carrier arm and publishes fault indicators, spectra and alarms as DDS topics.")
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
 set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGING_INSTALL_PREFIX ${CMAKE_INSTALL_PREFIX})
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_HOMEPAGE "https://localhost/torsion")
+# Runtime library dependencies come from dpkg-shlibdeps (dpkg-dev, part of build-essential).
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "systemd")
+
+# Maintainer scripts: the config is a conffile (local edits survive upgrades); systemd is told about
+# the unit, which is not enabled or started by installing (the operator does, after editing it).
+set(_deb ${PROJECT_BINARY_DIR}/debian)
+file(WRITE ${_deb}/conffiles "${TORSION_CONFIG_INSTALL_DIR}/torsiond.json\n")
+file(WRITE ${_deb}/postinst "#!/bin/sh\nset -e\nif [ -d /run/systemd/system ]; then systemctl daemon-reload || true; fi\n")
+file(WRITE ${_deb}/prerm "#!/bin/sh\nset -e\nif [ -d /run/systemd/system ] && [ \"$1\" = remove ]; then systemctl stop torsiond.service || true; fi\n")
+file(WRITE ${_deb}/postrm "#!/bin/sh\nset -e\nif [ -d /run/systemd/system ]; then systemctl daemon-reload || true; fi\n")
+file(CHMOD ${_deb}/postinst ${_deb}/prerm ${_deb}/postrm
+     PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+set(_extra ${_deb}/postinst ${_deb}/prerm ${_deb}/postrm)
+string(FIND "${TORSION_CONFIG_INSTALL_DIR}" "/etc/" _in_etc)
+if(_in_etc EQUAL 0)
+  list(APPEND _extra ${_deb}/conffiles)  # dpkg only takes conffiles under /etc
+endif()
+set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA "${_extra}")
+set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
+if(NOT CMAKE_INSTALL_PREFIX STREQUAL "/usr")
+  message(STATUS "torsion: the .deb installs under ${CMAKE_INSTALL_PREFIX}; configure with -DCMAKE_INSTALL_PREFIX=/usr for /usr/bin and /etc/torsion")
+endif()
 include(CPack)

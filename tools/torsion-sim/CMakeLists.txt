@@ -12,6 +12,3 @@ target_compile_definitions(torsion-sim PRIVATE
   TORSION_SIM_SOURCE_CONFIG="${PROJECT_SOURCE_DIR}/configs/paper-gearbox.json"
   TORSION_SIM_DATADIR_REL="${CMAKE_INSTALL_DATADIR}/torsion/configs/paper-gearbox.json")
 install(TARGETS torsion-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-# GCC 12 reports a false "potential null pointer dereference" inside libstdc++ when inlining
-# CLI11's string splitting (CLI::detail::split, used by the comma-separated options).
-set_source_files_properties(main.cpp PROPERTIES COMPILE_OPTIONS "-Wno-null-dereference")

@@ -1,0 +1,42 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// The daemon's running parts — pipeline::Pipeline (sources, rings, windows, chains) and
+// dds::Publisher (result ring → topics) — behind one start/stop interface for the lifecycle.
+// A part not linked into this build (TORSIOND_HAVE_PIPELINE / TORSIOND_HAVE_PUBLISHER) is absent:
+// the lifecycle still runs and says so at start-up.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "daemon/app/daemon_config.hpp"
+
+namespace torsion::daemon::app {
+
+class Parts {
+ public:
+  // Constructs every part from `cfg` (plugins loaded, options validated, chains planned). Throws
+  // config::ConfigError for problems in the config (e.g. plugin options), std::exception otherwise.
+  explicit Parts(const DaemonConfig& cfg);
+  ~Parts();  // stop()
+  Parts(const Parts&) = delete;
+  Parts& operator=(const Parts&) = delete;
+
+  void start();          // pipeline first, then the publisher that drains it; throws on failure
+  void stop() noexcept;  // pipeline first (no new results), then the publisher drains and stops
+
+  // Pipeline progress counter, or nullopt when there is no pipeline (then nothing can stall).
+  [[nodiscard]] std::optional<std::uint64_t> progress() const noexcept;
+  // One line of counters for the periodic status log.
+  [[nodiscard]] std::string status_line() const;
+  // "pipeline + dds publisher", "pipeline only", "no parts (...)": for the start-up log.
+  [[nodiscard]] static std::string describe_build();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  bool running_ = false;
+};
+
+}  // namespace torsion::daemon::app

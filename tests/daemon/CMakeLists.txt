@@ -1,0 +1,21 @@
+# SPDX-License-Identifier: Apache-2.0
+# torsiond: the config document, the command line and the service lifecycle (docs/operations.md).
+torsion_add_gtest(test_daemon_config SOURCES test_daemon_config.cpp LIBS torsiond_config LABELS daemon)
+torsion_add_gtest(test_daemon_units SOURCES test_progress_watchdog.cpp test_logging.cpp LIBS torsiond_app LABELS daemon)
+
+add_library(torsiond_test_process STATIC process.cpp)
+target_link_libraries(torsiond_test_process PRIVATE torsion_warnings)
+
+foreach(t torsiond_cli torsiond_lifecycle)
+  torsion_add_gtest(test_${t} SOURCES test_${t}.cpp
+                    LIBS torsiond_test_process torsiond_config nlohmann_json::nlohmann_json
+                    LABELS daemon TIMEOUT 120)
+  target_compile_definitions(test_${t} PRIVATE TORSIOND_PATH="$<TARGET_FILE:torsiond>"
+                                               TORSION_VERSION="${PROJECT_VERSION}")
+  # TORSIOND_HAVE_PIPELINE / _PUBLISHER: which parts this torsiond has (plugin checks, DDS).
+  target_compile_definitions(test_${t} PRIVATE $<TARGET_PROPERTY:torsiond_app,INTERFACE_COMPILE_DEFINITIONS>)
+  add_dependencies(test_${t} torsiond)
+  if(TARGET torsion-source-simulator)
+    add_dependencies(test_${t} torsion-source-simulator)  # the shipped config's source
+  endif()
+endforeach()
