@@ -24,7 +24,7 @@ function(torsion_add_gtest name)
     PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS "${T_LABELS}")
 endfunction()
 
-foreach(part config model encoder dsp diag io signal source daemon plugins dds tools systemd vcan)
+foreach(part config model encoder dsp diag io signal source daemon plugins dds tools systemd vcan fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()
