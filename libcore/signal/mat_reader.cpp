@@ -1,0 +1,221 @@
+// SPDX-License-Identifier: Apache-2.0
+// MATLAB level-5 files through matio: the CWRU and MFPT bearing records and any file with a
+// numeric vector in it (see signal_reader.hpp for the variable choice).
+#include <algorithm>
+#include <cctype>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <matio.h>
+
+#include "signal/signal_reader.hpp"
+
+namespace torsion::signal {
+
+namespace {
+
+struct MatCloser {
+  void operator()(mat_t* m) const noexcept { Mat_Close(m); }
+};
+struct VarFree {
+  void operator()(matvar_t* v) const noexcept { Mat_VarFree(v); }
+};
+using MatPtr = std::unique_ptr<mat_t, MatCloser>;
+using VarPtr = std::unique_ptr<matvar_t, VarFree>;
+
+struct VarInfo {
+  std::string name;
+  matio_classes cls = MAT_C_EMPTY;
+  std::size_t elements = 0;
+};
+
+std::vector<VarInfo> list_variables(mat_t* mat) {
+  std::vector<VarInfo> out;
+  Mat_Rewind(mat);
+  while (matvar_t* raw = Mat_VarReadNextInfo(mat)) {
+    VarPtr v(raw);
+    VarInfo i;
+    i.name = v->name ? v->name : "";
+    i.cls = v->class_type;
+    i.elements = 1;
+    for (int d = 0; d < v->rank; ++d) i.elements *= v->dims[d];
+    out.push_back(std::move(i));
+  }
+  return out;
+}
+
+bool is_numeric(matio_classes c) {
+  switch (c) {
+    case MAT_C_DOUBLE: case MAT_C_SINGLE: case MAT_C_INT8: case MAT_C_UINT8: case MAT_C_INT16:
+    case MAT_C_UINT16: case MAT_C_INT32: case MAT_C_UINT32: case MAT_C_INT64: case MAT_C_UINT64:
+      return true;
+    default:
+      return false;
+  }
+}
+
+template <class T>
+double at(const matvar_t* v, std::size_t i) {
+  return static_cast<double>(static_cast<const T*>(v->data)[i]);
+}
+
+double element(const matvar_t* v, std::size_t i) {
+  switch (v->class_type) {
+    case MAT_C_DOUBLE: return at<double>(v, i);
+    case MAT_C_SINGLE: return at<float>(v, i);
+    case MAT_C_INT8: return at<std::int8_t>(v, i);
+    case MAT_C_UINT8: return at<std::uint8_t>(v, i);
+    case MAT_C_INT16: return at<std::int16_t>(v, i);
+    case MAT_C_UINT16: return at<std::uint16_t>(v, i);
+    case MAT_C_INT32: return at<std::int32_t>(v, i);
+    case MAT_C_UINT32: return at<std::uint32_t>(v, i);
+    case MAT_C_INT64: return at<std::int64_t>(v, i);
+    case MAT_C_UINT64: return at<std::uint64_t>(v, i);
+    default: return 0.0;
+  }
+}
+
+std::size_t count(const matvar_t* v) {
+  std::size_t n = 1;
+  for (int d = 0; d < v->rank; ++d) n *= v->dims[d];
+  return n;
+}
+
+// Column `channel` of a numeric matrix (column-major), or the whole vector.
+std::vector<float> numeric_vector(const std::string& path, const std::string& name, const matvar_t* v,
+                                  std::size_t channel) {
+  if (!is_numeric(v->class_type) || v->isComplex || v->data == nullptr)
+    throw SignalError(path, "variable '" + name + "' is not a real numeric array");
+  const std::size_t n = count(v);
+  if (n == 0) throw SignalError(path, "variable '" + name + "' is empty");
+  std::size_t rows = v->rank >= 1 ? v->dims[0] : n;
+  std::size_t cols = n / std::max<std::size_t>(rows, 1);
+  if (v->rank == 2 && rows == 1) std::swap(rows, cols);  // a row vector
+  if (v->rank > 2) throw SignalError(path, "variable '" + name + "' has " + std::to_string(v->rank) + " dimensions");
+  if (channel >= cols)
+    throw SignalError(path, "variable '" + name + "' has " + std::to_string(cols) + " column(s); column " +
+                                std::to_string(channel) + " asked for");
+  std::vector<float> out(rows);
+  const bool row_vector = v->rank == 2 && v->dims[0] == 1;
+  for (std::size_t i = 0; i < rows; ++i) out[i] = static_cast<float>(element(v, row_vector ? i : channel * rows + i));
+  return out;
+}
+
+double scalar(const matvar_t* v) {
+  if (v == nullptr || !is_numeric(v->class_type) || v->data == nullptr || count(v) < 1) return 0.0;
+  return element(v, 0);
+}
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// Trailing record number of a file name: "12k_Drive_End_B007_0_118.mat" -> "118".
+std::string record_number(const std::string& path) {
+  const std::string stem = std::filesystem::path(path).stem().string();
+  std::size_t end = stem.size(), start = end;
+  while (start > 0 && std::isdigit(static_cast<unsigned char>(stem[start - 1]))) --start;
+  std::string digits = stem.substr(start, end - start);
+  while (digits.size() > 1 && digits.front() == '0') digits.erase(digits.begin());
+  return digits;
+}
+
+// Digits right after a leading 'X': "X097_DE_time" -> "97".
+std::string variable_number(const std::string& name) {
+  std::size_t i = (!name.empty() && (name[0] == 'X' || name[0] == 'x')) ? 1 : 0;
+  std::string d;
+  while (i < name.size() && std::isdigit(static_cast<unsigned char>(name[i]))) d += name[i++];
+  while (d.size() > 1 && d.front() == '0') d.erase(d.begin());
+  return d;
+}
+
+std::string names_of(const std::vector<VarInfo>& vars) {
+  std::string s;
+  for (const auto& v : vars) s += (s.empty() ? "" : ", ") + v.name;
+  return s.empty() ? "(none)" : s;
+}
+
+}  // namespace
+
+Signal read_mat(const std::string& path, const ReadOptions& o) {
+  {
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) throw SignalError(path, "no such file");
+  }
+  MatPtr mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
+  if (!mat) throw SignalError(path, "not a readable MATLAB .mat file");
+  const std::vector<VarInfo> vars = list_variables(mat.get());
+  auto has = [&](const std::string& n) {
+    return std::any_of(vars.begin(), vars.end(), [&](const VarInfo& v) { return v.name == n; });
+  };
+
+  Signal s;
+  s.format = Format::mat;
+  std::string name = o.variable;
+  std::string field;
+  if (name.empty()) {
+    if (has("bearing")) {
+      name = "bearing";
+      field = "gs";
+    } else {
+      std::vector<std::string> de;
+      for (const auto& v : vars)
+        if (ends_with(v.name, "_DE_time") && is_numeric(v.cls)) de.push_back(v.name);
+      if (!de.empty()) {
+        name = de.front();
+        const std::string rec = record_number(path);
+        for (const auto& d : de)
+          if (variable_number(d) == rec) name = d;
+      } else {
+        std::vector<std::string> vectors;
+        for (const auto& v : vars)
+          if (is_numeric(v.cls) && v.elements > 1) vectors.push_back(v.name);
+        if (vectors.size() != 1)
+          throw SignalError(path, "cannot tell which variable holds the signal (variables: " + names_of(vars) +
+                                      "); name one with --variable");
+        name = vectors.front();
+      }
+    }
+  } else if (name.front() == '*') {
+    const std::string suffix = name.substr(1);
+    std::string found;
+    for (const auto& v : vars)
+      if (ends_with(v.name, suffix)) found = found.empty() ? v.name : found;
+    if (found.empty())
+      throw SignalError(path, "no variable ending in '" + suffix + "' (variables: " + names_of(vars) + ")");
+    name = found;
+  } else if (const auto dot = name.find('.'); dot != std::string::npos) {
+    field = name.substr(dot + 1);
+    name = name.substr(0, dot);
+  }
+  if (!has(name)) throw SignalError(path, "no variable '" + name + "' (variables: " + names_of(vars) + ")");
+
+  VarPtr v(Mat_VarRead(mat.get(), name.c_str()));
+  if (!v) throw SignalError(path, "cannot read variable '" + name + "'");
+  if (!field.empty()) {
+    if (v->class_type != MAT_C_STRUCT) throw SignalError(path, "variable '" + name + "' is not a struct");
+    matvar_t* f = Mat_VarGetStructFieldByName(v.get(), field.c_str(), 0);
+    if (f == nullptr) throw SignalError(path, "struct '" + name + "' has no field '" + field + "'");
+    s.samples = numeric_vector(path, name + "." + field, f, o.channel);
+    s.variable = name + "." + field;
+    if (name == "bearing") {  // MFPT: sr (Hz), rate (shaft Hz)
+      s.sample_rate_hz = scalar(Mat_VarGetStructFieldByName(v.get(), "sr", 0));
+      s.shaft_speed_hz_hint = scalar(Mat_VarGetStructFieldByName(v.get(), "rate", 0));
+    }
+  } else {
+    s.samples = numeric_vector(path, name, v.get(), o.channel);
+    s.variable = name;
+    // CWRU: X<rec>RPM beside X<rec>_DE_time.
+    const std::string rpm = name.substr(0, name.find('_')) + "RPM";
+    if (rpm != name && has(rpm)) {
+      VarPtr r(Mat_VarRead(mat.get(), rpm.c_str()));
+      if (r) s.shaft_speed_hz_hint = scalar(r.get()) / 60.0;
+    }
+  }
+  return s;
+}
+
+}  // namespace torsion::signal
