@@ -1,0 +1,160 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "daemon/dds/dds_config.hpp"
+
+#include <unistd.h>
+
+#include <array>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace torsion::daemon::dds {
+namespace {
+
+constexpr const char* kDefaultSecurityPluginDir = "/usr/lib/x86_64-linux-gnu/libddsc0debian";
+constexpr int kMaxDomainId = 230;  // DDSI port mapping: 7400 + 250 * domain must stay < 65536
+
+// XML text content escape; paths may contain '&' or '<'.
+std::string xml_escape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string file_uri(const std::string& path) {
+  return "file:" + std::filesystem::absolute(path).string();
+}
+
+void parse_security(torsion::config::ObjectReader& r, SecurityConfig& out) {
+  r.optional("enabled", out.enabled);
+  const std::array<std::pair<const char*, std::string*>, 6> files{{
+      {"identity_ca", &out.identity_ca},
+      {"identity_certificate", &out.identity_certificate},
+      {"private_key", &out.private_key},
+      {"permissions_ca", &out.permissions_ca},
+      {"governance", &out.governance},
+      {"permissions", &out.permissions},
+  }};
+  for (const auto& [key, value] : files) {
+    r.optional(key, *value);
+    if (!out.enabled) continue;
+    if (value->empty()) {
+      r.report(key, "required when security is enabled (a file path)");
+    } else if (!std::filesystem::is_regular_file(*value)) {
+      r.report(key, "no such file '" + *value + "'");
+    }
+  }
+  r.optional("plugin_dir", out.plugin_dir);
+  if (out.enabled && !out.plugin_dir.empty() && !std::filesystem::is_directory(out.plugin_dir)) {
+    r.report("plugin_dir", "no such directory '" + out.plugin_dir + "'");
+  }
+  r.finish();
+}
+
+}  // namespace
+
+void parse_dds_config(torsion::config::ObjectReader& r, DdsConfig& out) {
+  r.optional("domain_id", out.domain_id);
+  if (out.domain_id > kMaxDomainId) {
+    r.report("domain_id", "must be in [0, " + std::to_string(kMaxDomainId) + "]");
+  }
+  r.optional("partition", out.partition);
+  if (out.partition.find_first_of("*?[]") != std::string::npos) {
+    r.report("partition", "must be a plain name, not a wildcard pattern");
+  }
+  r.optional("network", out.network);
+  if (out.network.empty()) {
+    r.report("network", "must be \"loopback\" or the path of a Cyclone DDS XML profile");
+  } else if (out.network != "loopback" && !std::filesystem::is_regular_file(out.network)) {
+    r.report("network", "no such profile file '" + out.network + "'");
+  }
+  r.optional("node", out.node);
+  if (out.node.size() > 63) r.report("node", "longer than 63 characters");
+  r.optional("publish_spectra", out.publish_spectra);
+  r.optional("indicator_depth", out.indicator_depth, torsion::config::Range::closed(1, 1000));
+  r.optional("alarm_depth", out.alarm_depth, torsion::config::Range::closed(1, 1000));
+  auto security = r.object("security");
+  parse_security(security, out.security);
+  r.finish();
+}
+
+std::string loopback_profile_xml() {
+  // Cyclone DDS 0.10 schema (General/Interfaces replaced NetworkInterfaceAddress in 0.9).
+  return "<CycloneDDS><Domain id=\"any\">"
+         "<General>"
+         "<Interfaces><NetworkInterface name=\"lo\"/></Interfaces>"
+         "<AllowMulticast>false</AllowMulticast>"
+         "</General>"
+         "<Discovery>"
+         "<ParticipantIndex>auto</ParticipantIndex>"
+         "<MaxAutoParticipantIndex>50</MaxAutoParticipantIndex>"
+         "<Peers><Peer address=\"127.0.0.1\"/></Peers>"
+         "</Discovery>"
+         "</Domain></CycloneDDS>";
+}
+
+std::string security_xml(const SecurityConfig& s) {
+  if (!s.enabled) return {};
+  const std::string dir = s.plugin_dir.empty() ? kDefaultSecurityPluginDir : s.plugin_dir;
+  auto library = [&](const char* name, const char* init, const char* fini) {
+    return "<Library path=\"" + xml_escape(dir + "/libdds_security_" + name + ".so") +
+           "\" initFunction=\"" + init + "\" finalizeFunction=\"" + fini + "\"/>";
+  };
+  auto file = [](const std::string& path) { return xml_escape(file_uri(path)); };
+  return "<CycloneDDS><Domain id=\"any\"><Security>"
+         "<Authentication>" +
+         library("auth", "init_authentication", "finalize_authentication") +
+         "<IdentityCertificate>" + file(s.identity_certificate) + "</IdentityCertificate>"
+         "<IdentityCA>" + file(s.identity_ca) + "</IdentityCA>"
+         "<PrivateKey>" + file(s.private_key) + "</PrivateKey>"
+         "</Authentication>"
+         "<AccessControl>" +
+         library("ac", "init_access_control", "finalize_access_control") +
+         "<PermissionsCA>" + file(s.permissions_ca) + "</PermissionsCA>"
+         "<Governance>" + file(s.governance) + "</Governance>"
+         "<Permissions>" + file(s.permissions) + "</Permissions>"
+         "</AccessControl>"
+         "<Cryptographic>" +
+         library("crypto", "init_crypto", "finalize_crypto") +
+         "</Cryptographic>"
+         "</Security></Domain></CycloneDDS>";
+}
+
+std::string domain_config_string(const DdsConfig& config) {
+  std::string xml;
+  if (config.network == "loopback") {
+    xml = loopback_profile_xml();
+  } else {
+    std::ifstream in(config.network, std::ios::binary);
+    if (!in) throw std::runtime_error("dds: cannot read network profile '" + config.network + "'");
+    std::ostringstream text;
+    text << in.rdbuf();
+    xml = text.str();
+    // Cyclone's parser rejects a leading XML declaration inside a configuration string.
+    if (xml.rfind("<?xml", 0) == 0) {
+      const auto end = xml.find("?>");
+      xml = end == std::string::npos ? std::string() : xml.substr(end + 2);
+    }
+  }
+  return xml + security_xml(config.security);
+}
+
+std::string node_name(const DdsConfig& config) {
+  if (!config.node.empty()) return config.node;
+  std::array<char, 256> host{};
+  if (gethostname(host.data(), host.size() - 1) != 0) return "torsiond";
+  std::string name(host.data());
+  if (name.size() > 63) name.resize(63);
+  return name.empty() ? "torsiond" : name;
+}
+
+}  // namespace torsion::daemon::dds
