@@ -9,6 +9,7 @@ namespace torsion::diag {
 namespace {
 
 constexpr double kClip = 30.0;
+constexpr double kLatticeMarginDb = 6.0;
 
 // True when frequency f lies on a multiple of fundamental g (within tol_hz).
 bool on_comb(double f, double g, double tol_hz) noexcept {
@@ -53,6 +54,21 @@ std::array<double, kFaultKinds> fault_scores(std::span<const FamilyResult> fam, 
   double race = 0;
   for (const auto& f : fam)
     if (f.kind == FamilyKind::race_rotation && f.evaluated) race = fundamental(f);
+  // The ball family's modulation: the cage line as found in the spectrum, and only when it shows: a spalled ball modulated by the load zone once per cage
+  // turn puts a line at f_cg (the l = 0 term of its lattice), and without it the lattice explains nothing.
+  double cage = 0;
+  for (const auto& f : fam)
+    if (f.kind == FamilyKind::cage && f.evaluated && f.snr_db >= kLineDetectDb) cage = f.found_hz;
+  // Sideband level of the ball's cage lattice above a sideband reading's noise, and whether a
+  // fundamental lies on that lattice (see below).
+  const double ball_lattice_db = fam[2].evaluated ? std::max(0.0, fam[2].sideband_snr_db - kSidebandNoiseDb) : 0.0;
+  // A comb is claimed by the lattice only when the lattice's lines between its lines are nearly as
+  // strong as its own (within kLatticeMarginDb): a real fixed-race fault's comb stands above them.
+  auto lattice = [&](const FamilyResult& g) {
+    const double fg = fundamental(g);
+    return cage > 0 && on_comb(fg, cage, std::min(tol, 0.02 * cage)) &&
+           fam[2].sideband_snr_db >= g.snr_db - kLatticeMarginDb;
+  };
   auto odd_weight = [](std::size_t i) { return i == 2 ? 0.5f : 1.0f; };  // ball: even harmonics strongest
 
   for (std::size_t i = 0; i < kFaultKinds; ++i) {
@@ -84,10 +100,18 @@ std::array<double, kFaultKinds> fault_scores(std::span<const FamilyResult> fam, 
         const double other = mean_snr(
             fam[j], odd_weight(j), [&](int h) { return !on_comb(h * fj, fi, tol) && !on_comb(h * fj, race, tol); },
             n_other);
-        if (n_other >= 1) penalty = std::max(penalty, other - kSidebandNoiseDb);
+        // ... unless those lines are themselves claimed by this family's sideband lattice (below).
+        const double claimed = (i == 2 && lattice(fam[j])) ? ball_lattice_db : 0.0;
+        if (n_other >= 1) penalty = std::max(penalty, other - claimed - kSidebandNoiseDb);
       }
       score -= std::max(0.0, penalty);
     }
+    // A comb whose fundamental is a whole multiple of another fault family's modulation lies entirely on
+    // that family's sideband lattice: for the paper's planet bearing BPFI^c = n_b f_cg^c and
+    // BPFO^c = 6 f_cg^c, so a ball fault (BSF^c +- k f_cg^c, the load zone modulating the spalled
+    // ball once per cage turn, with many harmonics) fills every BPFI^c line. Such a comb keeps only
+    // what that lattice's own sidebands do not explain.
+    if (i != 2 && lattice(f)) score -= ball_lattice_db;
     score += p.sideband_weight * std::max(0.0, f.sideband_snr_db - kSidebandNoiseDb);
     out[i] = std::max(0.0, score);
   }

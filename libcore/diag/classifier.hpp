@@ -10,6 +10,9 @@
 // 2 BSF^c = 3 BPFI^c, so every ball line is an outer-race or inner-race line) is scored by
 // explaining away: all its lines, minus what the families it shares with show on their own lines -
 // a real ball fault leaves the odd BPFO^c harmonics empty, a real outer-race fault fills them.
+// The cage lattice: the fixed race's comb is n_b x the cage speed, so a ball fault's lattice
+// n BSF +- k f_cg fills it; when the cage line shows and the ball's sidebands are about as strong as
+// that comb, the comb is claimed by the lattice (docs/chain.md).
 // Sidebands (f_o^c for the outer race, f_cg^c for the ball) then add their share. The best score
 // above detect_db is the diagnosis; below it, healthy.
 //

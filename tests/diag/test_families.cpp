@@ -179,6 +179,33 @@ TEST(Classifier, PlanetBallAndOuterRaceAreToldApart) {
   EXPECT_EQ(decide(so, cp).state, DiagnosisState::outer_race);
 }
 
+// For any bearing the fixed race's comb is n_b x the cage speed (planet bearing: BPFI^c = 8 f_cg^c,
+// BPFO^c = 6 f_cg^c, BSF^c = 12 f_cg^c). A spalled ball, modulated by the load zone once per cage
+// turn, fills the whole f_cg^c lattice and so every BPFI^c line (figures of the virtual gearbox's
+// ball case, 4 s window): the lattice claims the inner comb when its sidebands are about as strong
+// and the cage line shows; a real inner-race comb stands above a weak lattice and keeps its score.
+TEST(Classifier, CageLatticeClaimsTheFixedRaceComb) {
+  const double cage = 6.372, bpfi = 8 * cage, bpfo = 6 * cage, bsf = 12 * cage;
+  ClassifierParams cp;
+  auto set = [&](double ball_sb, float cage_snr) {
+    return std::vector<FamilyResult>{family(FamilyKind::inner_race, bpfi, {27, 28, 32, 25, 27, 29, 22, 26}),
+                                     family(FamilyKind::outer_race, bpfo, {11, 32, 15, 32, 16, 30, 16, 29}, 6.7),
+                                     family(FamilyKind::ball, bsf, {33, 32, 31, 30, 29, 24, 27, 31}, ball_sb),
+                                     family(FamilyKind::cage, cage, {cage_snr, 3, 3, 3, 3, 3, 3, 3}),
+                                     family(FamilyKind::race_rotation, 11.15, {1, 1, 1, 1, 1, 1, 1, 1})};
+  };
+  const auto ball = set(24.4, 80);  // snr_db of the cage family = mean of its harmonics: (80 + 21) / 8 > 10
+  const auto sb = fault_scores(ball, cp, 0.15);
+  EXPECT_EQ(decide(sb, cp).state, DiagnosisState::ball) << sb[0] << " " << sb[1] << " " << sb[2];
+  EXPECT_GT(sb[2], sb[0] + 10);
+  // Weak lattice (an inner-race fault): the comb keeps its score.
+  const auto si = fault_scores(set(4.7, 80), cp, 0.15);
+  EXPECT_EQ(decide(si, cp).state, DiagnosisState::inner_race);
+  // No cage line: the lattice explains nothing.
+  const auto sn = fault_scores(set(24.4, 3), cp, 0.15);
+  EXPECT_EQ(decide(sn, cp).state, DiagnosisState::inner_race);
+}
+
 TEST(Classifier, SharedShaftHarmonicsDoNotMakeAFault) {
   // 2 BPFI within a bin of 11 x shaft (CWRU): even harmonics on shaft lines only.
   const double shaft = 29.95, bpfi = 11.0 * shaft / 2.0;
