@@ -191,6 +191,7 @@ void run_acquisition(const std::shared_ptr<Acquisition::Shared>& sp) noexcept {
   std::int64_t last_stats = 0;
   std::int64_t rate_t0 = last_data;
   std::uint64_t rate_n0 = 0;
+  bool have_rate = false;  // a full rate period has been measured
   bool stalled = false;
   const std::int64_t stall_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(s.timing.stall_after).count();
   const std::int64_t stats_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(s.timing.stats_period).count();
@@ -216,20 +217,25 @@ void run_acquisition(const std::shared_ptr<Acquisition::Shared>& sp) noexcept {
     if (now - last_stats >= stats_ns) {
       poll_stats(s);
       last_stats = now;
-      if (now - rate_t0 >= 1'000'000'000) {
+      // Rates over ~1 s periods; until the first period is complete, the running rate since start
+      // (from the first stats period on), so Status does not read 0 for the first second.
+      const bool full = now - rate_t0 >= 1'000'000'000;
+      if (full || (!have_rate && now - rate_t0 >= stats_ns)) {
+        const double dt = static_cast<double>(now - rate_t0);
         const std::uint64_t total = s.samples.load(std::memory_order_relaxed);
-        s.rate_hz.store(static_cast<double>(total - rate_n0) * 1e9 / static_cast<double>(now - rate_t0),
-                        std::memory_order_relaxed);
+        s.rate_hz.store(static_cast<double>(total - rate_n0) * 1e9 / dt, std::memory_order_relaxed);
         for (std::size_t c = 0; c < s.routes.size(); ++c) {
           ChannelLink* l = s.routes[c];
           if (l == nullptr) continue;
           const std::uint64_t in = l->samples_in.load(std::memory_order_relaxed);
-          l->input_rate_hz.store(static_cast<double>(in - s.rate_mark[c]) * 1e9 / static_cast<double>(now - rate_t0),
-                                 std::memory_order_relaxed);
-          s.rate_mark[c] = in;
+          l->input_rate_hz.store(static_cast<double>(in - s.rate_mark[c]) * 1e9 / dt, std::memory_order_relaxed);
+          if (full) s.rate_mark[c] = in;
         }
-        rate_t0 = now;
-        rate_n0 = total;
+        if (full) {
+          have_rate = true;
+          rate_t0 = now;
+          rate_n0 = total;
+        }
       }
     }
     if (rc == TORSION_SOURCE_OK || rc == TORSION_SOURCE_TIMEOUT) {

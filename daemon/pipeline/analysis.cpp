@@ -100,33 +100,26 @@ void ChannelAnalysis::process(const io::Sample& s, std::int64_t popped) noexcept
 }
 
 // eq. 40 through IasFromTicks. A jump in the edge index means edges were lost upstream (CAN frame
-// loss, ring eviction): mark_gap() advances the angle so windows stay aligned to the true angle.
+// loss, ring eviction): mark_gap() advances the angle so windows stay aligned to the true angle
+// (in the latch form the latch after the loss spans lost+1 lines: IasFromTicks counts it once, as
+// time, and yields no sample). Disorder (a restarted source) restarts the latch reference.
 void ChannelAnalysis::to_ias(const io::Sample& s, std::int64_t popped) noexcept {
   std::uint64_t lost = 0;
   if (have_index_ && s.index > last_index_ + 1) lost = s.index - last_index_ - 1;
   const bool disorder = have_index_ && s.index <= last_index_;
   have_index_ = true;
   last_index_ = s.index;
-  const std::uint32_t raw = static_cast<std::uint32_t>(s.value);
+  // A plugin's value outside the counter's range must not reach an undefined conversion.
+  const std::uint32_t raw = s.value >= 4294967295.0 ? 0xFFFFFFFFu
+                            : s.value > 0.0        ? static_cast<std::uint32_t>(s.value)
+                                                   : 0u;
   const std::uint32_t extra = s.flags & ~encoder::kIasGapBefore;
+  if (lost > 0) ias_->mark_gap(lost);
   encoder::IasSample out;
   if (s.kind == io::SampleKind::latch) {
-    if (!have_latch_ || disorder) {  // reference latch (first, or after disorder: restart the difference)
-      have_latch_ = true;
-      prev_latch_ = raw;
-      return;
-    }
-    if (lost > 0) {
-      // The interval ending here spans lost+1 edges: it only carries the elapsed time.
-      ias_->mark_gap(lost + 1, static_cast<std::uint32_t>(raw - prev_latch_));
-      prev_latch_ = raw;
-      return;
-    }
-    const std::uint32_t ticks = raw - prev_latch_;  // mod 2^32: counter wrap-around
-    prev_latch_ = raw;
-    out = ias_->push_ticks(ticks, extra);
+    if (disorder) ias_->restart_latch();
+    if (!ias_->push_latch(raw, out, extra)) return;  // a reference, or the latch spanning a loss
   } else {
-    if (lost > 0) ias_->mark_gap(lost);
     out = ias_->push_ticks(raw, extra);
   }
   io::Sample w;

@@ -63,8 +63,6 @@ class ChannelAnalysis {
   double samples_per_rev_ = 0.0;
 
   std::optional<encoder::IasFromTicks> ias_;
-  bool have_latch_ = false;
-  std::uint32_t prev_latch_ = 0;
   bool have_index_ = false;
   std::uint64_t last_index_ = 0;
 

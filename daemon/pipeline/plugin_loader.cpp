@@ -60,7 +60,7 @@ std::shared_ptr<PluginModule> PluginModule::load(const std::string& dir, const s
   const std::string where = "source plugin '" + name + "' (" + m->path_ + ")";
   if (name.empty() || name.find('/') != std::string::npos)
     throw PluginError(where + ": invalid plugin name");
-  if (!fs::exists(m->path_)) throw PluginError(where + ": no such file; plugin_dir is '" + dir + "'");
+  if (std::error_code ec; !fs::exists(m->path_, ec)) throw PluginError(where + ": no such file; plugin_dir is '" + dir + "'");
   dlerror();
   m->dl_ = dlopen(m->path_.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (m->dl_ == nullptr) {

@@ -7,7 +7,10 @@
 #include <cstddef>
 
 // Clones a hot function for AVX-512, AVX2 and baseline x86-64 (ifunc dispatch at load time).
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+// Not under ThreadSanitizer: GCC instruments the ifunc resolver, which the dynamic loader runs
+// while relocating, before the TSan runtime is initialised — the program dies in
+// `moments [clone .resolver]` before main (seen in test_pipeline_e2e).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_THREAD__)
 #define TORSION_DSP_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #else
 #define TORSION_DSP_CLONES

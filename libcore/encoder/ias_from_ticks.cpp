@@ -54,6 +54,14 @@ void IasFromTicks::reset_detector() noexcept {
 }
 
 void IasFromTicks::mark_gap(std::uint64_t lost_edges, std::uint64_t elapsed_ticks) noexcept {
+  if (have_latch_ && lost_edges > 0) {
+    if (!latch_gap_) {
+      latch_gap_ = true;
+      gap_ticks_before_ = ticks_total_;
+      gap_elapsed_ = 0;
+    }
+    gap_elapsed_ += elapsed_ticks;
+  }
   angle_index_ += lost_edges;
   ticks_total_ += elapsed_ticks;
   pending_flags_ |= kIasGapBefore;
@@ -153,6 +161,20 @@ bool IasFromTicks::push_latch(std::uint32_t latch, IasSample& out, std::uint32_t
   }
   const std::uint32_t n = latch - last_latch_;  // modular: wrap-around of the 32-bit counter
   last_latch_ = latch;
+  if (latch_gap_) {
+    // The interval spans the lost lines and this one: it is not a line's eq. 40 sample (it would
+    // be flagged missing_edge and advance the angle a second time). The true span S satisfies
+    // S ≡ n (mod 2^32) and S > the ticks known over the lost lines (the closing interval is
+    // < 2^32), so S = known + ((n − known) mod 2^32): exact even for a gap longer than a
+    // counter period when the caller knew its length, and n itself when it did not.
+    latch_gap_ = false;
+    const std::uint32_t closing = n - static_cast<std::uint32_t>(gap_elapsed_);  // mod 2^32
+    ticks_total_ = gap_ticks_before_ + gap_elapsed_ + closing;
+    ++angle_index_;
+    fragment_lines_ = 0.0;
+    fragment_advanced_ = 0;
+    return false;
+  }
   out = push_ticks(n, extra_flags);
   return true;
 }

@@ -71,15 +71,25 @@ class IasFromTicks {
 
   // Latched form: the raw 32-bit counter at each edge. The first latch only sets the reference
   // (returns false, nothing written); later ones give n = latch − previous (mod 2^32), which
-  // handles counter wrap-around.
+  // handles counter wrap-around. The first latch after mark_gap(lost_edges > 0) closes an interval
+  // spanning lost_edges + 1 lines, which is no eq. 40 sample: it advances the angle by one line
+  // (mark_gap advanced it by the lost ones) and the time by the exact latch difference, becomes
+  // the new reference and returns false; the next sample carries kIasGapBefore.
   [[nodiscard]] bool push_latch(std::uint32_t latch, IasSample& out, std::uint32_t extra_flags = 0) noexcept;
+
+  // Forget the latch reference (a stale or out-of-order latch): the next latch only sets it.
+  void restart_latch() noexcept {
+    have_latch_ = false;
+    latch_gap_ = false;
+  }
 
   // Batch form of push_ticks; out.size() must be >= ticks.size(). Returns the count written.
   std::size_t push_ticks(std::span<const std::uint32_t> ticks, std::span<IasSample> out) noexcept;
 
   // Upstream loss (e.g. a CAN sequence jump): `lost_edges` lines passed unseen and, when
-  // known (`elapsed_ticks` > 0), that many counter ticks elapsed. Advances the angle index (and
-  // time when known); the next sample carries kIasGapBefore. The running median is kept.
+  // known (`elapsed_ticks` > 0), that many counter ticks elapsed over them. Advances the angle
+  // index (and time when known); the next sample carries kIasGapBefore. The running median is
+  // kept. In the latched form the next latch carries the elapsed time itself (see push_latch).
   void mark_gap(std::uint64_t lost_edges, std::uint64_t elapsed_ticks = 0) noexcept;
 
   // Aligns the angle index with an external sequence: the next sample closes edge `index`
@@ -123,6 +133,9 @@ class IasFromTicks {
   std::uint32_t pending_flags_ = 0;
   bool have_latch_ = false;
   std::uint32_t last_latch_ = 0;
+  bool latch_gap_ = false;            // the next latch spans a mark_gap(lost_edges > 0)
+  std::uint64_t gap_ticks_before_ = 0;  // ticks_total_ before that mark_gap
+  std::uint64_t gap_elapsed_ = 0;       // its elapsed_ticks
   IasStats stats_{};
 };
 

@@ -20,11 +20,19 @@ std::size_t TicksToIas::convert(std::span<const Sample> in, std::span<Sample> ou
       // The first count closes edge s.index (a latch only sets the reference: its successor does).
       ias_.set_next_angle_index(s.kind == SampleKind::latch ? s.index + 1 : s.index);
     }
-    if (have_last_ && s.index != last_index_ + 1) {
-      const std::uint64_t lost = s.index > last_index_ ? s.index - last_index_ - 1 : 0;
-      ias_.mark_gap(lost, i == 0 ? gap_elapsed_ticks : 0);
+    const bool latch = s.kind == SampleKind::latch;
+    // A latch difference measures its own time: elapsed ticks only add to what it cannot span.
+    const std::uint64_t elapsed = i == 0 ? gap_elapsed_ticks : 0;
+    if (have_last_ && s.index > last_index_ + 1) {
+      // Latch form: IasFromTicks turns the difference spanning the loss into time only.
+      ias_.mark_gap(s.index - last_index_ - 1, elapsed);
+    } else if (have_last_ && s.index <= last_index_) {
+      // Duplicate or out of order: no edge count is known. A stale latch must not become a
+      // difference (it would span back in time): the next latch restarts the reference.
+      ias_.mark_gap(0, latch ? 0 : elapsed);
+      if (latch) ias_.restart_latch();
     } else if (s.flags & kSampleGapBefore) {
-      ias_.mark_gap(0, i == 0 ? gap_elapsed_ticks : 0);
+      ias_.mark_gap(0, latch ? 0 : elapsed);
     }
     have_last_ = true;
     last_index_ = s.index;
@@ -33,7 +41,7 @@ std::size_t TicksToIas::convert(std::span<const Sample> in, std::span<Sample> ou
     const std::uint32_t raw = s.value >= 4294967295.0 ? 0xFFFFFFFFu
                               : s.value > 0.0       ? static_cast<std::uint32_t>(s.value)
                                                     : 0u;
-    if (s.kind == SampleKind::latch) {
+    if (latch) {
       if (!ias_.push_latch(raw, r, carried)) continue;
     } else {
       r = ias_.push_ticks(raw, carried);

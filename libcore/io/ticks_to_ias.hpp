@@ -6,7 +6,10 @@
 //
 // Index gaps in the input (lost frames, ring evictions, kSampleGapBefore) become
 // IasFromTicks::mark_gap(lost, elapsed) so the angle index stays aligned with the carrier and the
-// window scheduler sees the gap. Output samples: kind ias, value = rad/s, index = angle index
+// window scheduler sees the gap. Latch form: the latch after a loss spans lost+1 lines, so it
+// yields no sample (IasFromTicks::push_latch counts it once, as time); a duplicate or out-of-order
+// latch restarts the reference. `gap_elapsed_ticks` means ticks over the lost edges only (the
+// latch difference measures the rest). Output samples: kind ias, value = rad/s, index = angle index
 // (= the input's edge sequence while no edges go missing), flags = kIas* flag bits,
 // timestamp_ns = the first input's timestamp + Σ ticks / f_counter (the counter card's own time
 // base, anchored once). No allocation; noexcept.

@@ -135,6 +135,55 @@ TEST(IasEdges, MarkGapAdvancesAngleAndTimeAndFlagsTheNextSample) {
   EXPECT_EQ(ias.stats().gaps, 1u);
 }
 
+// Latched form across a loss: the difference spanning lost+1 lines is time only, counted once.
+// The gap lasts longer than the 32-bit counter period in the last case: the caller's elapsed
+// ticks over the lost lines resolve the wrap-around the latch difference alone cannot.
+TEST(IasEdges, LatchAfterGapAdvancesTheAngleOnceAndKeepsTheTime) {
+  for (const std::uint64_t lost : {1ull, 7ull, 100ull, 2'000'000ull}) {
+    for (const bool elapsed_known : {false, true}) {
+      if (lost == 2'000'000ull && !elapsed_known) continue;  // 7.3e9 ticks: beyond one counter period
+      IasFromTicks ias(EncoderConfig{});
+      std::uint32_t latch = 0xFFFF0000u;  // wraps during the run
+      IasSample s;
+      ASSERT_FALSE(ias.push_latch(latch, s));
+      IasSample before;
+      for (std::uint32_t c : steady_counts(30)) {
+        latch += c;
+        ASSERT_TRUE(ias.push_latch(latch, before));
+      }
+      const std::uint64_t span = (lost + 1) * 3650;  // the lost lines and the one closing the gap
+      latch += static_cast<std::uint32_t>(span);
+      ias.mark_gap(lost, elapsed_known ? lost * 3650 : 0);
+      EXPECT_FALSE(ias.push_latch(latch, s)) << lost;  // no eq. 40 sample spans several lines
+      latch += 3650;
+      IasSample after;
+      ASSERT_TRUE(ias.push_latch(latch, after));
+      EXPECT_EQ(after.angle_index, before.angle_index + lost + 2) << lost;
+      EXPECT_NEAR(after.t_s - before.t_s, static_cast<double>(span + 3650) / 80e6, 1e-9) << lost;
+      EXPECT_TRUE(after.flags & kIasGapBefore);
+      EXPECT_EQ(after.flags & kIasBadMask, 0u) << lost;
+      EXPECT_NEAR(after.speed_rad_s, 2 * std::numbers::pi * 80e6 / (5000.0 * 3650), 1e-9);
+      EXPECT_EQ(ias.stats().missing_edges, 0u);
+      EXPECT_EQ(ias.stats().outliers, 0u);
+    }
+  }
+}
+
+TEST(IasEdges, RestartLatchDropsTheReference) {
+  IasFromTicks ias(EncoderConfig{});
+  IasSample s;
+  std::uint32_t latch = 1000;
+  ASSERT_FALSE(ias.push_latch(latch, s));
+  for (std::uint32_t c : steady_counts(20)) ASSERT_TRUE(ias.push_latch(latch += c, s));
+  const IasSample before = s;
+  ias.restart_latch();
+  EXPECT_FALSE(ias.push_latch(latch - 50 * 3650, s));  // a stale latch: only the new reference
+  ASSERT_TRUE(ias.push_latch(latch - 49 * 3650, s));
+  EXPECT_EQ(s.ticks, 3650u);
+  EXPECT_EQ(s.angle_index, before.angle_index + 1);
+  EXPECT_NEAR(s.t_s - before.t_s, 3650 / 80e6, 1e-12);
+}
+
 TEST(IasEdges, BatchFormMatchesSingleCalls) {
   const auto counts = steady_counts(300);
   const auto single = feed(counts);

@@ -154,6 +154,63 @@ TEST(Pipeline, EncoderLatchesBecomeIasAndEveryWindowIsAccounted) {
   EXPECT_EQ(n, expected_windows);
 }
 
+// Lost edges in the latch form: the latch after each loss spans lost+1 lines, so it is time only;
+// the angle advances once per lost line (no encoder_missing_edge), and the window scheduler sees
+// a gap of lost+1 samples.
+TEST(Pipeline, EncoderLatchLossIsCountedOnce) {
+  constexpr std::uint64_t kTotal = 100000, kEvery = 20000, kLost = 7;
+  PipelineConfig cfg = base_config();
+  cfg.sources = {source("enc", "test_good", {{"total", kTotal}, {"lose_every", kEvery}, {"lose_count", kLost}})};
+  cfg.channels = {channel("carrier", 0, ChannelInput::encoder_ticks, 5000, 2500)};
+  cfg.channels[0].ring.capacity = 1 << 18;
+  cfg.channels[0].ring.overrun = torsion::io::OverrunPolicy::drop_newest;
+  cfg.timing.result_ring_capacity = 64;
+  Pipeline p(cfg, fake_factory());
+  p.start();
+  ASSERT_TRUE(wait_for(p, [](const StatusSnapshot& s) {
+    return find_source(s, "enc").state == RunState::finished && find_channel(s, "carrier").ring_fill == 0.0;
+  }, 5s));
+  std::this_thread::sleep_for(50ms);
+  const StatusSnapshot s = p.status();
+  const ChannelStatus& c = find_channel(s, "carrier");
+  constexpr std::uint64_t kEvents = kTotal / kEvery;  // the last one ends the stream: no gap seen
+  EXPECT_EQ(c.samples, kTotal - kEvents * kLost);
+  EXPECT_EQ(drop(c.drops, "sequence_gap"), (kEvents - 1) * kLost);
+  EXPECT_EQ(drop(c.drops, "encoder_missing_edge"), 0U);
+  EXPECT_EQ(drop(c.drops, "encoder_outlier"), 0U);
+  EXPECT_EQ(c.gaps, kEvents - 1);
+  EXPECT_EQ(c.lost_samples, (kEvents - 1) * (kLost + 1));
+  AnalysisRecord r;
+  std::uint64_t n = 0;
+  while (p.results().try_pop(r)) {
+    ++n;
+    EXPECT_NEAR(r.mean_speed_rad_s, 2.0 * std::numbers::pi, 1e-5);
+    EXPECT_NEAR(r.revolutions, 1.0, 1e-12);
+    // Angle indices stay aligned with the edge sequence: a window of 5000 consecutive lines.
+    EXPECT_EQ(r.last_sample_index - r.first_sample_index, 4999U);
+  }
+  EXPECT_EQ(n, c.windows);
+  EXPECT_GT(n, 20U);
+}
+
+// Status reports an input rate before the first full 1 s rate period is over.
+TEST(Pipeline, InputRateIsReportedWithinTheFirstSecond) {
+  PipelineConfig cfg = base_config();
+  cfg.sources = {source("good", "test_good", {{"rate_hz", 20000.0}, {"ias", true}})};
+  cfg.channels = {channel("c", 0, ChannelInput::ias, 1024, 512)};
+  Pipeline p(cfg, fake_factory());
+  const auto t0 = std::chrono::steady_clock::now();
+  p.start();
+  ASSERT_TRUE(wait_for(p, [](const StatusSnapshot& s) {
+    return find_source(s, "good").input_rate_hz > 0 && find_channel(s, "c").input_rate_hz > 0;
+  }, 5s));
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 900ms);
+  const StatusSnapshot s = p.status();
+  EXPECT_NEAR(find_source(s, "good").input_rate_hz, 20000.0, 6000.0);
+  EXPECT_NEAR(find_channel(s, "c").input_rate_hz, 20000.0, 6000.0);
+  p.stop();
+}
+
 TEST(Pipeline, ForcedRingOverrunIsCountedNeverSilent) {
   PipelineConfig cfg = base_config();
   cfg.sources = {source("fast", "test_good", {{"ias", true}, {"total", 400000}})};  // as fast as it is read

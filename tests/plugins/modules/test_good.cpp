@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // A well-behaved test source: a ramp on N channels, paced to the wall clock (rate_hz) or as fast as
 // the host reads (rate_hz = 0), optionally finite (total), optionally throwing from read() after
-// `throw_after_reads` calls (to test that a failing source is contained).
+// `throw_after_reads` calls (to test that a failing source is contained), optionally losing
+// `lose_count` edges at the end of every `lose_every` (sequence jumps, as after a lost frame).
 #include <algorithm>
 #include <chrono>
 #include <stdexcept>
@@ -22,6 +23,9 @@ class TestGood final : public torsion::source::Source {
     r.optional("total", total_, torsion::config::Range::non_negative());
     r.optional("throw_after_reads", throw_after_reads_, torsion::config::Range::non_negative());
     r.optional("ias", ias_);
+    r.optional("lose_every", lose_every_, torsion::config::Range::non_negative());
+    r.optional("lose_count", lose_count_, torsion::config::Range::non_negative());
+    if (lose_every_ > 0 && lose_count_ >= lose_every_) r.report("lose_count", "must be less than lose_every");
     r.finish();
     for (std::size_t i = 0; i < channels; ++i) {
       torsion::source::ChannelInfo c;
@@ -52,6 +56,10 @@ class TestGood final : public torsion::source::Source {
     while (count < out.size() && emitted_ < due) {
       const std::uint64_t ch = emitted_ % per_ch;
       const std::uint64_t seq = emitted_ / per_ch;
+      if (lose_every_ > 0 && seq % lose_every_ >= lose_every_ - lose_count_) {
+        ++emitted_;  // lost upstream: the sequence jumps
+        continue;
+      }
       // ticks: a counter value advancing 16000 counts per edge (80 MHz / (5000 x 1 rev/s))
       const double v = ias_ ? 27.6 : static_cast<double>(static_cast<std::uint32_t>(seq * 16000U));
       out[count++] = torsion_sample{seq * 100'000ULL, seq, v, static_cast<std::uint32_t>(ch), 0U};
@@ -69,6 +77,8 @@ class TestGood final : public torsion::source::Source {
   std::uint64_t throw_after_reads_ = 0;
   std::uint64_t reads_ = 0;
   bool ias_ = false;
+  std::uint64_t lose_every_ = 0;
+  std::uint64_t lose_count_ = 0;
   std::uint64_t emitted_ = 0;
   Clock::time_point t0_;
   std::vector<torsion::source::ChannelInfo> channels_;
