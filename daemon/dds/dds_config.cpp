@@ -12,6 +12,17 @@
 namespace torsion::daemon::dds {
 namespace {
 
+// Config validation reports problems; it never throws on a path that is too long or unreadable.
+bool is_regular_file_noexcept(const std::string& path) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(path, ec);
+}
+bool is_directory_noexcept(const std::string& path) {
+  std::error_code ec;
+  return std::filesystem::is_directory(path, ec);
+}
+
+
 constexpr const char* kDefaultSecurityPluginDir = "/usr/lib/x86_64-linux-gnu/libddsc0debian";
 constexpr int kMaxDomainId = 230;  // DDSI port mapping: 7400 + 250 * domain must stay < 65536
 
@@ -49,12 +60,12 @@ void parse_security(torsion::config::ObjectReader& r, SecurityConfig& out) {
     if (!out.enabled) continue;
     if (value->empty()) {
       r.report(key, "required when security is enabled (a file path)");
-    } else if (!std::filesystem::is_regular_file(*value)) {
+    } else if (!is_regular_file_noexcept(*value)) {
       r.report(key, "no such file '" + *value + "'");
     }
   }
   r.optional("plugin_dir", out.plugin_dir);
-  if (out.enabled && !out.plugin_dir.empty() && !std::filesystem::is_directory(out.plugin_dir)) {
+  if (out.enabled && !out.plugin_dir.empty() && !is_directory_noexcept(out.plugin_dir)) {
     r.report("plugin_dir", "no such directory '" + out.plugin_dir + "'");
   }
   r.finish();
@@ -74,7 +85,7 @@ void parse_dds_config(torsion::config::ObjectReader& r, DdsConfig& out) {
   r.optional("network", out.network);
   if (out.network.empty()) {
     r.report("network", "must be \"loopback\" or the path of a Cyclone DDS XML profile");
-  } else if (out.network != "loopback" && !std::filesystem::is_regular_file(out.network)) {
+  } else if (out.network != "loopback" && !is_regular_file_noexcept(out.network)) {
     r.report("network", "no such profile file '" + out.network + "'");
   }
   r.optional("node", out.node);

@@ -85,15 +85,21 @@ std::string pointer_token(std::string_view key) {
 }
 
 std::string describe_value(const json& value) {
-  std::string text = value.dump();
-  if (text.size() > 40) text = text.substr(0, 37) + "...";
+  std::string text = value.dump(-1, ' ', false, json::error_handler_t::replace);
+  if (text.size() > 40) {
+    std::size_t cut = 37;
+    // Never split a UTF-8 sequence: step back over continuation bytes (10xxxxxx).
+    while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0u) == 0x80u) --cut;
+    text = text.substr(0, cut) + "...";
+  }
   return std::string(value.type_name()) + " " + text;
 }
 
 json parse_document(std::string_view text, Problems& problems) {
   try {
     return json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // parse_error for syntax; out_of_range for numbers no double can hold (e.g. 1e400).
     problems.add("", std::string("not valid JSON: ") + e.what());
     return nullptr;
   }

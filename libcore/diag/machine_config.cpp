@@ -75,8 +75,10 @@ void read_machine_fields(ObjectReader& r, MachineConfig& out) {
   } else {
     r.required("shaft_speed_hz", out.shaft_speed_hz, Range::positive());
   }
+  // An absent bearing block is one problem, not one per key inside it.
+  const bool has_bearing = r.has("bearing");
   ObjectReader b = r.object("bearing", true);
-  read_bearing(b, out);
+  if (has_bearing) read_bearing(b, out);
 
   if (out.has_gearbox) {
     if (r.has("rotating_race") && out.rotating_race != RotatingRace::outer) {

@@ -140,6 +140,17 @@ std::string names_of(const std::vector<VarInfo>& vars) {
 
 }  // namespace
 
+// A field of element 0 of a struct, or nullptr. Looked up by hand because matio's
+// Mat_VarGetStructFieldByName trusts the field-name table, which a damaged file can leave null.
+static matvar_t* struct_field(matvar_t* v, const std::string& field) {
+  const unsigned n = Mat_VarGetNumberOfFields(v);
+  char* const* names = Mat_VarGetStructFieldnames(v);
+  if (names == nullptr) return nullptr;
+  for (unsigned i = 0; i < n; ++i)
+    if (names[i] != nullptr && field == names[i]) return Mat_VarGetStructFieldByIndex(v, i, 0);
+  return nullptr;
+}
+
 Signal read_mat(const std::string& path, const ReadOptions& o) {
   {
     std::error_code ec;
@@ -197,13 +208,21 @@ Signal read_mat(const std::string& path, const ReadOptions& o) {
   if (!v) throw SignalError(path, "cannot read variable '" + name + "'");
   if (!field.empty()) {
     if (v->class_type != MAT_C_STRUCT) throw SignalError(path, "variable '" + name + "' is not a struct");
-    matvar_t* f = Mat_VarGetStructFieldByName(v.get(), field.c_str(), 0);
+    // matio dereferences a struct's field table without checking it: a damaged file can leave
+    // it missing or shorter than fields x elements, so check before asking for a field.
+    const std::size_t fields = Mat_VarGetNumberOfFields(v.get());
+    std::size_t elements = 1;
+    for (int d = 0; d < v->rank; ++d) elements *= v->dims[d];
+    if (fields == 0 || elements == 0 || v->data == nullptr ||
+        v->nbytes < fields * elements * sizeof(matvar_t*))
+      throw SignalError(path, "struct '" + name + "' is damaged (no readable fields)");
+    matvar_t* f = struct_field(v.get(), field);
     if (f == nullptr) throw SignalError(path, "struct '" + name + "' has no field '" + field + "'");
     s.samples = numeric_vector(path, name + "." + field, f, o.channel);
     s.variable = name + "." + field;
     if (name == "bearing") {  // MFPT: sr (Hz), rate (shaft Hz)
-      s.sample_rate_hz = scalar(Mat_VarGetStructFieldByName(v.get(), "sr", 0));
-      s.shaft_speed_hz_hint = scalar(Mat_VarGetStructFieldByName(v.get(), "rate", 0));
+      s.sample_rate_hz = scalar(struct_field(v.get(), "sr"));
+      s.shaft_speed_hz_hint = scalar(struct_field(v.get(), "rate"));
     }
   } else {
     s.samples = numeric_vector(path, name, v.get(), o.channel);

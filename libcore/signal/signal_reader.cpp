@@ -101,16 +101,21 @@ Signal read_sndfile(const std::string& path, const ReadOptions& o) {
     throw SignalError(path, "has " + std::to_string(info.channels) + " channel(s); channel " +
                                 std::to_string(o.channel) + " asked for");
   // Float data is read as stored; PCM is scaled to [-1, 1] (libsndfile's default).
+  // The header's frame count is not trusted for sizing (a damaged header can claim 2^34
+  // frames): read in blocks until the data ends.
   const auto chans = static_cast<std::size_t>(info.channels);
-  std::vector<float> inter(static_cast<std::size_t>(info.frames) * chans);
-  const sf_count_t got = sf_readf_float(f.get(), inter.data(), info.frames);
-  if (got <= 0) throw SignalError(path, "could not read samples: " + std::string(sf_strerror(f.get())));
+  constexpr sf_count_t kBlockFrames = 65536;
+  std::vector<float> block(static_cast<std::size_t>(kBlockFrames) * chans);
   Signal s;
   s.format = Format::sndfile;
   s.sample_rate_hz = info.samplerate;
   s.variable = "channel " + std::to_string(o.channel);
-  s.samples.resize(static_cast<std::size_t>(got));
-  for (std::size_t i = 0; i < s.samples.size(); ++i) s.samples[i] = inter[i * chans + o.channel];
+  for (;;) {
+    const sf_count_t got = sf_readf_float(f.get(), block.data(), kBlockFrames);
+    if (got <= 0) break;
+    for (sf_count_t i = 0; i < got; ++i) s.samples.push_back(block[static_cast<std::size_t>(i) * chans + o.channel]);
+  }
+  if (s.samples.empty()) throw SignalError(path, "could not read samples: " + std::string(sf_strerror(f.get())));
   return s;
 }
 

@@ -51,7 +51,8 @@ class ReplaySource final : public source::Source {
       return;
     }
     double sidecar_hz = 0.0;
-    if (meta.empty() && std::filesystem::exists(signal::default_sidecar_path(path))) meta = signal::default_sidecar_path(path);
+    std::error_code ec;
+    if (meta.empty() && std::filesystem::exists(signal::default_sidecar_path(path), ec)) meta = signal::default_sidecar_path(path);
     if (!meta.empty()) {
       try {
         sidecar_hz = signal::load_signal_meta(meta).sample_rate_hz;

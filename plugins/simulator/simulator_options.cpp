@@ -32,7 +32,8 @@ model::GearboxConfig resolve_gearbox(const SimulatorOptions& o, const std::strin
     g = model::load_gearbox_config(o.gearbox);
   } else {
     const auto shipped = std::filesystem::path(data_dir) / "configs" / "paper-gearbox.json";
-    if (!data_dir.empty() && std::filesystem::exists(shipped)) g = model::load_gearbox_config(shipped.string());
+    std::error_code ec;
+    if (!data_dir.empty() && std::filesystem::exists(shipped, ec)) g = model::load_gearbox_config(shipped.string());
   }
   switch (o.fault) {
     case FaultChoice::config: break;

@@ -82,3 +82,21 @@ TEST(JsonReader, SyntaxErrorsAreProblemsNotExceptions) {
   ASSERT_EQ(problems.size(), 1u);
   EXPECT_NE(problems.list()[0].message.find("not valid JSON"), std::string::npos);
 }
+
+// Found by tests/fuzz: a number no double can hold made nlohmann throw out_of_range, which
+// escaped parse_document and ended the process.
+TEST(JsonReader, NumberOverflowIsAProblemNotACrash) {
+  Problems problems;
+  const auto j = torsion::config::parse_document(R"({"sample_rate_hz": 1e400})", problems);
+  EXPECT_TRUE(j.is_null());
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems.list()[0].message.find("not valid JSON"), std::string::npos);
+}
+
+TEST(JsonReader, LongValuesAreCutOnACharacterBoundary) {
+  // 36 ASCII bytes then a 2-byte character straddling the cut at byte 37 of the dump.
+  const auto j = nlohmann::json(std::string(35, 'a') + "\xc3\xa9" + std::string(10, 'b'));
+  const std::string d = torsion::config::describe_value(j);
+  EXPECT_NO_THROW(static_cast<void>(nlohmann::json(d).dump()));
+  EXPECT_NE(d.find("..."), std::string::npos);
+}

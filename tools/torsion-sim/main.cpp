@@ -36,7 +36,7 @@ std::string default_config_path() {
   if (!ec) {
     // <prefix>/bin/torsion-sim → <prefix>/share/torsion/configs/paper-gearbox.json
     const auto installed = exe.parent_path().parent_path() / TORSION_SIM_DATADIR_REL;
-    if (std::filesystem::exists(installed)) return installed.string();
+    if (std::filesystem::exists(installed, ec)) return installed.string();
   }
   return TORSION_SIM_SOURCE_CONFIG;
 }
