@@ -16,6 +16,16 @@ void parse_signal_meta(config::ObjectReader& r, SignalMeta& out) {
   r.optional("note", out.note);
   r.required("sample_rate_hz", out.sample_rate_hz, config::Range::positive());
   diag::read_machine_fields(r, out.machine);
+  if (const nlohmann::json* f = r.raw("fault_frequencies_hz")) {
+    config::ObjectReader fr(*f, r.pointer_of("fault_frequencies_hz"), r.problems());
+    if (fr.valid()) {
+      for (auto it = f->begin(); it != f->end(); ++it) {
+        double hz = 0;
+        fr.required(it.key(), hz, config::Range::non_negative());
+        out.fault_frequencies_hz[it.key()] = hz;
+      }
+    }
+  }
   r.finish();
 }
 
@@ -61,6 +71,11 @@ std::string to_json_text(const SignalMeta& m) {
     gj["planets"] = g.planets;
     if (g.carrier_speed_hz > 0) gj["carrier_speed_hz"] = g.carrier_speed_hz;
     j["gearbox"] = gj;
+  }
+  if (!m.fault_frequencies_hz.empty()) {
+    nlohmann::ordered_json fj;
+    for (const auto& [name, hz] : m.fault_frequencies_hz) fj[name] = hz;
+    j["fault_frequencies_hz"] = fj;
   }
   if (!m.note.empty()) j["note"] = m.note;
   return j.dump(1);

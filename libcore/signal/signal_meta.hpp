@@ -10,11 +10,13 @@
 //     "bearing": { "rolling_elements": 8, "element_diameter_m": 0.005969, "pitch_diameter_m": 0.031623,
 //                  "contact_angle_deg": 0.0, "designation": "..." },
 //     "gearbox": { ... },   // optional, see diag/machine_config.hpp
+//     "fault_frequencies_hz": { "bpfi_hz": 50.8, ... },  // optional, informational
 //     "note": "..." }       // optional
 //
 // Required: sample_rate_hz, rotating_race, bearing (+ its three geometry keys), shaft_speed_hz
 // (unless gearbox.carrier_speed_hz gives it). Unknown keys are refused, as in every config.
 
+#include <map>
 #include <string>
 
 #include "config/json_reader.hpp"
@@ -29,6 +31,10 @@ struct SignalMeta {
   std::string note;
   double sample_rate_hz = 0;
   diag::MachineConfig machine;
+  // The writer's characteristic frequencies (torsion-sim: carrier-frame f_c, f_o^c, f_cg^c,
+  // BPFO^c, BPFI^c, f_b^c, BSF^c, mesh), by name. For people and scripts reading the sidecar;
+  // the chain always recomputes them from the geometry and the measured speed.
+  std::map<std::string, double> fault_frequencies_hz;
 };
 
 void parse_signal_meta(config::ObjectReader& r, SignalMeta& out);

@@ -263,6 +263,19 @@ TEST_F(SignalFiles, SidecarProblemsCarryPointers) {
   EXPECT_THROW(load_signal_meta(text("bad.json", "{ not json").string()), config::ConfigError);
 }
 
+TEST_F(SignalFiles, SidecarFaultFrequenciesMustBeNumbers) {
+  const fs::path p = text("f.json", R"({"sample_rate_hz": 20000, "rotating_race": "outer", "shaft_speed_hz": 11.1,
+      "bearing": {"rolling_elements": 8, "element_diameter_m": 0.01, "pitch_diameter_m": 0.07},
+      "fault_frequencies_hz": {"bpfi_hz": "fast", "bpfo_hz": -1}})");
+  try {
+    load_signal_meta(p.string());
+    FAIL();
+  } catch (const config::ConfigError& e) {
+    EXPECT_TRUE(problem_at(e, "/fault_frequencies_hz/bpfi_hz"));
+    EXPECT_TRUE(problem_at(e, "/fault_frequencies_hz/bpfo_hz"));
+  }
+}
+
 TEST_F(SignalFiles, SidecarWriteReadRoundTrip) {
   SignalMeta m;
   m.signal = "sim.wav";
@@ -273,8 +286,10 @@ TEST_F(SignalFiles, SidecarWriteReadRoundTrip) {
   m.machine.has_gearbox = true;
   m.machine.gearbox.carrier_speed_hz = 4.377;
   m.machine.shaft_speed_hz = m.machine.race_speed_hz(4.377);
+  m.fault_frequencies_hz = {{"bpfi_hz", 50.79}, {"bpfo_hz", 38.09}};
   const SignalMeta back = load_signal_meta(text("rt.json", to_json_text(m)).string());
   EXPECT_EQ(back.signal, "sim.wav");
+  EXPECT_EQ(back.fault_frequencies_hz, m.fault_frequencies_hz);
   EXPECT_TRUE(back.machine.has_gearbox);
   EXPECT_NEAR(back.machine.shaft_speed_hz, m.machine.shaft_speed_hz, 1e-9);
   EXPECT_EQ(back.machine.bearing.rolling_elements, 8);

@@ -127,20 +127,13 @@ nlohmann::json sidecar(const std::string& signal, double rate, const model::Gear
                        const model::PlanetaryFrequencies& f, const std::string& note) {
   const auto& g = c.bearing.geometry;
   const auto& b = f.bearing;
-  char line[160];
-  std::vector<std::string> fam;
-  auto add = [&](const char* name, double v) {
-    std::snprintf(line, sizeof line, "%s %.4f Hz", name, v);
-    fam.emplace_back(line);
+  // eqs 32-39 in the carrier frame, for readers of the sidecar; analysis recomputes them.
+  const nlohmann::json frequencies = {
+      {"carrier_hz", f.carrier_hz},         {"outer_race_rel_carrier_hz", f.planet_rel_carrier_hz},
+      {"cage_hz", b.cage_hz},               {"bpfo_hz", b.bpfo_hz},
+      {"bpfi_hz", b.bpfi_hz},               {"ball_spin_hz", b.ball_spin_hz},
+      {"bsf_hz", b.bsf_hz},                 {"mesh_hz", f.mesh_hz},
   };
-  add("f_c (carrier)", f.carrier_hz);
-  add("f_o^c (outer race rel. carrier)", f.planet_rel_carrier_hz);
-  add("f_cg^c (cage)", b.cage_hz);
-  add("BPFO^c", b.bpfo_hz);
-  add("BPFI^c", b.bpfi_hz);
-  add("f_b^c (ball spin)", b.ball_spin_hz);
-  add("BSF^c = 2 f_b^c", b.bsf_hz);
-  add("Z_r f_c (mesh)", f.mesh_hz);
   return {
       {"signal", signal},
       {"quantity", "angular_speed"},
@@ -160,8 +153,7 @@ nlohmann::json sidecar(const std::string& signal, double rate, const model::Gear
         {"ring_teeth", c.teeth.ring},
         {"planets", c.planets},
         {"carrier_speed_hz", f.carrier_hz}}},
-      // Kept as a comment key: signal sidecars refuse unknown keys (docs/signal-metadata.md).
-      {"fault_frequencies_comment", fam},
+      {"fault_frequencies_hz", frequencies},
       {"note", note},
   };
 }
