@@ -17,6 +17,33 @@ std::uint64_t key_of(std::uint32_t id, bool extended) noexcept {
   return (static_cast<std::uint64_t>(extended) << 32) | id;
 }
 
+
+// The accounting both payload kinds share once a frame's sequence is accepted: the gap before
+// it, the frame itself, and the samples that do not fit `out` (counted as lost, never dropped
+// silently). Returns how many of the frame's k samples are written.
+std::size_t account_accepted(CanDecodeStats& stats, std::uint64_t lost, std::size_t k,
+                             std::size_t capacity) noexcept {
+  if (lost > 0) {
+    ++stats.sequence_jumps;
+    stats.lost_samples += lost;
+  }
+  ++stats.frames_ok;
+  const std::size_t fit = std::min(k, capacity);
+  stats.lost_samples += k - fit;
+  stats.samples += fit;
+  return fit;
+}
+
+// The fields every decoded sample carries, before its value.
+void start_sample(Sample& o, std::uint64_t index, std::int64_t ts, std::uint16_t channel, SampleKind kind,
+                  bool gap_before) noexcept {
+  o = Sample{};
+  o.index = index;
+  o.timestamp_ns = ts;
+  o.channel = channel;
+  o.kind = kind;
+  if (gap_before) o.flags |= kSampleGapBefore;
+}
 }  // namespace
 
 CanDecoder::CanDecoder(const CanMapping& mapping) : mapping_(mapping) {
@@ -134,25 +161,13 @@ CanDecodeResult CanDecoder::decode_ticks(const CanFrame& f, std::size_t slot, st
   }
   st.have = true;
   st.next_seq = seq + k;
-  if (lost > 0) {
-    ++stats_.sequence_jumps;
-    stats_.lost_samples += lost;
-  }
-  ++stats_.frames_ok;
-  const std::size_t fit = std::min(k, out.size());
-  stats_.lost_samples += k - fit;
+  const std::size_t fit = account_accepted(stats_, lost, k, out.size());
   for (std::size_t j = 0; j < fit; ++j) {
     Sample& o = out[j];
-    o = Sample{};
-    o.index = seq + j;
-    o.timestamp_ns = ts;
+    start_sample(o, seq + j, ts, res.channel, SampleKind::tick_count, j == 0 && lost > 0);
     o.value = static_cast<double>(n[j]);
-    o.channel = res.channel;
-    o.kind = SampleKind::tick_count;
-    if (j == 0 && lost > 0) o.flags |= kSampleGapBefore;
     if (n[j] == kCanTickSaturated) o.flags |= kSampleSaturated;
   }
-  stats_.samples += fit;
   res.count = fit;
   return res;
 }
@@ -191,21 +206,10 @@ CanDecodeResult CanDecoder::decode_ias(const CanFrame& f, std::size_t slot, std:
   res.accepted = true;
   res.channel = m.channel;
   res.lost_samples = lost;
-  if (lost > 0) {
-    ++stats_.sequence_jumps;
-    stats_.lost_samples += lost;
-  }
-  ++stats_.frames_ok;
-  const std::size_t fit = std::min(k, out.size());
-  stats_.lost_samples += k - fit;
+  const std::size_t fit = account_accepted(stats_, lost, k, out.size());
   for (std::size_t j = 0; j < fit; ++j) {
     Sample& o = out[j];
-    o = Sample{};
-    o.index = seq + j;
-    o.timestamp_ns = ts;
-    o.channel = m.channel;
-    o.kind = SampleKind::ias;
-    if (j == 0 && lost > 0) o.flags |= kSampleGapBefore;
+    start_sample(o, seq + j, ts, m.channel, SampleKind::ias, j == 0 && lost > 0);
     const std::uint8_t* p = d + first + j * width;
     if (f32) {
       const float v = detail::get_f32(p);
@@ -221,7 +225,6 @@ CanDecodeResult CanDecoder::decode_ias(const CanFrame& f, std::size_t slot, std:
       }
     }
   }
-  stats_.samples += fit;
   res.count = fit;
   return res;
 }
