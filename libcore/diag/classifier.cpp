@@ -64,9 +64,12 @@ std::array<double, kFaultKinds> fault_scores(std::span<const FamilyResult> fam, 
   const double ball_lattice_db = fam[2].evaluated ? std::max(0.0, fam[2].sideband_snr_db - kSidebandNoiseDb) : 0.0;
   // A comb is claimed by the lattice only when the lattice's lines between its lines are nearly as
   // strong as its own (within kLatticeMarginDb): a real fixed-race fault's comb stands above them.
+  // The found cage line is only as exact as a spectral bin, and its m-th multiple m times less so:
+  // the tolerance grows with m (BPFI^c = 8 f_cg^c on the paper's bearing).
   auto lattice = [&](const FamilyResult& g) {
     const double fg = fundamental(g);
-    return cage > 0 && on_comb(fg, cage, std::min(tol, 0.02 * cage)) &&
+    const double m = cage > 0 ? std::max(1.0, std::round(fg / cage)) : 1.0;
+    return cage > 0 && on_comb(fg, cage, m * std::min(tol, 0.02 * cage)) &&
            fam[2].sideband_snr_db >= g.snr_db - kLatticeMarginDb;
   };
   auto odd_weight = [](std::size_t i) { return i == 2 ? 0.5f : 1.0f; };  // ball: even harmonics strongest

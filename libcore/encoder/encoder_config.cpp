@@ -28,6 +28,10 @@ void parse_encoder_config(config::ObjectReader& r, EncoderConfig& out) {
   std::int64_t seed = static_cast<std::int64_t>(out.line_error_seed);
   r.optional("line_error_seed", seed, config::Range::non_negative());
   out.line_error_seed = static_cast<std::uint64_t>(seed);
+  r.optional("edge_jitter_s", out.edge_jitter_s, config::Range::closed(0.0, 1e-3));
+  std::int64_t jitter_seed = static_cast<std::int64_t>(out.edge_jitter_seed);
+  r.optional("edge_jitter_seed", jitter_seed, config::Range::non_negative());
+  out.edge_jitter_seed = static_cast<std::uint64_t>(jitter_seed);
   r.optional("nominal_shaft_hz", out.nominal_shaft_hz, config::Range::non_negative());
   r.optional("highest_order", out.highest_order, config::Range::non_negative());
   r.optional("speed_variation_hz", out.speed_variation_hz, config::Range::non_negative());
@@ -70,6 +74,7 @@ void validate(const EncoderConfig& cfg) {
   }
   if (!(cfg.line_error_rms_rad >= 0.0) || cfg.line_error_rms_rad * 4.0 >= limit)
     fail("line_error_rms_rad must be in [0, 0.45 line pitch / 4)");
+  if (!(cfg.edge_jitter_s >= 0.0 && cfg.edge_jitter_s <= 1e-3)) fail("edge_jitter_s must be in [0, 1e-3] s");
   if (!(cfg.glitch_tolerance > 0.0 && cfg.glitch_tolerance < 1.0)) fail("glitch_tolerance must be in (0, 1)");
   if (cfg.median_length < 3 || cfg.median_length > 63 || cfg.median_length % 2 == 0)
     fail("median_length must be odd in [3, 63]");

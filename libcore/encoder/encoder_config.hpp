@@ -10,6 +10,9 @@
 //                                       //   |e| < 0.45 * 2π/R (edges must stay in order)
 //     "line_error_rms_rad": 0.0,        // or: errors drawn N(0, rms) from line_error_seed (ignored
 //     "line_error_seed": 1,             //   when line_error_rad is given); same bound as above
+//     "edge_jitter_s": 0.0,             // rms timing noise of each detected edge (virtual encoder
+//     "edge_jitter_seed": 1,            //   only): comparator noise on the photodiode signal; < 0.1 of
+//                                       //   the shortest edge interval expected
 //     "nominal_shaft_hz": 0.0,          // f_shaft for the eq. 41 check (0 = unknown: no check)
 //     "highest_order": 20,              // n_h, eq. 41
 //     "speed_variation_hz": 0.5,        // Δf, eq. 41
@@ -33,6 +36,13 @@ struct EncoderConfig {
   std::vector<double> line_error_rad;
   double line_error_rms_rad = 0.0;
   std::uint64_t line_error_seed = 1;
+  // Edge-timing noise of the virtual encoder: each edge is detected at t + N(0, edge_jitter_s²).
+  // A real encoder's edge is where a noisy analogue signal crosses the comparator threshold, so
+  // its time scatters by σ_v / slew rate — nanoseconds to tens of nanoseconds. This broadband
+  // noise is what a real IAS floor is made of; without it a simulated healthy gearbox is a set of
+  // exact lines over a numerical floor (docs/model.md, "Measurement noise").
+  double edge_jitter_s = 0.0;
+  std::uint64_t edge_jitter_seed = 1;
   // eq. 41 check inputs (nominal_shaft_hz = 0: no check possible).
   double nominal_shaft_hz = 0.0;
   double highest_order = 20.0;
@@ -41,6 +51,12 @@ struct EncoderConfig {
   double glitch_tolerance = 0.3;
   std::uint32_t median_length = 9;
 };
+
+// Edge jitter of a typical optical encoder and comparator (tens of mV of noise on a signal slewing
+// a few V/µs): what the simulator source, torsion-sim and torsion-canplay give their virtual
+// encoders unless told otherwise. With the paper's encoder (R = 5000, 80 MHz) it makes the eq. 40
+// IAS noise ≈ 9e-3 rad/s rms at 4.4 rev/s.
+inline constexpr double kTypicalEdgeJitterS = 10e-9;
 
 // Reads every key above with defaults, reports problems through `r`, calls r.finish().
 void parse_encoder_config(config::ObjectReader& r, EncoderConfig& out);

@@ -8,7 +8,7 @@
 namespace torsion::encoder {
 
 VirtualEncoder::VirtualEncoder(const EncoderConfig& cfg, std::uint32_t initial_counter)
-    : cfg_(cfg), line_pitch_rad_(0.0), initial_counter_(initial_counter) {
+    : cfg_(cfg), line_pitch_rad_(0.0), initial_counter_(initial_counter), jitter_rng_(cfg.edge_jitter_seed) {
   validate(cfg_);
   line_error_rad_ = expanded_line_errors(cfg_);
   line_pitch_rad_ = 2.0 * std::numbers::pi / static_cast<double>(cfg_.lines_per_rev);
@@ -52,14 +52,24 @@ double VirtualEncoder::solve_crossing(const CarrierState& a, const CarrierState&
   return a.t_s + s * h;
 }
 
+double VirtualEncoder::standard_normal() noexcept {
+  auto uniform = [this] { return (static_cast<double>(jitter_rng_() >> 11) + 0.5) * 0x1.0p-53; };
+  const double u1 = uniform();
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * uniform());
+}
+
 EncoderEdge VirtualEncoder::make_edge(double t_edge) noexcept {
   EncoderEdge e;
   e.edge_index = next_edge_index_;
   const std::int64_t r = static_cast<std::int64_t>(cfg_.lines_per_rev);
   e.line = static_cast<std::uint32_t>(((next_line_abs_ % r) + r) % r);
   e.t_s = t_edge;
+  // The comparator fires at the noisy crossing time, in order.
+  double t_latched = t_edge;
+  if (cfg_.edge_jitter_s > 0.0) t_latched = std::max(t_edge + cfg_.edge_jitter_s * standard_normal(), latched_t_s_);
+  latched_t_s_ = t_latched;
   // Counter ticks since t0: floor of elapsed · f (the counter advances on clock edges after t0).
-  const double elapsed = std::max(0.0, t_edge - t0_s_);
+  const double elapsed = std::max(0.0, t_latched - t0_s_);
   const auto total = static_cast<std::uint64_t>(std::floor(elapsed * cfg_.counter_clock_hz));
   e.latch = static_cast<std::uint32_t>(initial_counter_ + total);  // mod 2^32
   e.ticks = static_cast<std::uint32_t>(total - prev_ticks_total_);

@@ -15,6 +15,10 @@
 //    edges i−1 and i: the n_i of eq. 40. Unsigned modular subtraction removes wrap-around as long
 //    as one edge interval is shorter than 2^32 ticks.
 //
+// Edge-timing noise (EncoderConfig::edge_jitter_s > 0): the counter latches each edge at
+// t_edge + N(0, σ²), drawn from a seeded generator (deterministic per seed), never before the
+// previous edge's latch time (edges cannot change order).
+//
 // Edge 0 is the first line crossed after the first sample; it has no predecessor, so its
 // `ticks` is the count since the first sample (the counter start), flagged first_edge.
 // Rotation must be forward (angle non-decreasing between samples): a segment whose end angle is
@@ -25,6 +29,8 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
+#include <random>
 #include <span>
 #include <vector>
 
@@ -45,7 +51,7 @@ struct EncoderEdge {
   std::uint32_t latch = 0;       // counter value latched at this edge (wraps mod 2^32)
   std::uint32_t ticks = 0;       // n_i = latch − previous latch (mod 2^32)
   bool first_edge = false;       // edge 0: ticks counted from the counter start
-  double t_s = 0.0;              // true (unquantised) edge time, for tests and diagnostics
+  double t_s = 0.0;              // true (unquantised, jitter-free) edge time, for tests and diagnostics
 };
 
 class VirtualEncoder {
@@ -74,6 +80,8 @@ class VirtualEncoder {
   // Time in [a.t_s, b.t_s] where the Hermite interpolant reaches `angle`.
   [[nodiscard]] static double solve_crossing(const CarrierState& a, const CarrierState& b, double angle) noexcept;
   [[nodiscard]] EncoderEdge make_edge(double t_edge) noexcept;
+  // Standard normal deviate (Box–Muller on the raw 64-bit engine: the same on every library).
+  [[nodiscard]] double standard_normal() noexcept;
 
   EncoderConfig cfg_;
   std::vector<double> line_error_rad_;
@@ -86,6 +94,8 @@ class VirtualEncoder {
   std::uint64_t next_edge_index_ = 0;
   std::uint64_t prev_ticks_total_ = 0;  // counter ticks since t0 at the previous edge
   std::uint64_t rejected_ = 0;
+  std::mt19937_64 jitter_rng_;
+  double latched_t_s_ = -std::numeric_limits<double>::infinity();  // previous edge's latch time
 };
 
 template <class Sink>

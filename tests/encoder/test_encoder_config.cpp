@@ -40,10 +40,12 @@ TEST(EncoderConfig, ReadsEveryKey) {
   EncoderConfig cfg;
   const auto p = parse(R"({"lines_per_rev": 4, "counter_clock_hz": 1e6, "line_error_rad": [0.01, -0.01, 0, 0.02],
       "line_error_seed": 7, "nominal_shaft_hz": 4.4, "highest_order": 10, "speed_variation_hz": 0.2,
-      "glitch_tolerance": 0.2, "median_length": 5})",
+      "glitch_tolerance": 0.2, "median_length": 5, "edge_jitter_s": 1e-8, "edge_jitter_seed": 3})",
                        cfg);
   EXPECT_TRUE(p.empty()) << p.format("t");
   EXPECT_EQ(cfg.lines_per_rev, 4u);
+  EXPECT_DOUBLE_EQ(cfg.edge_jitter_s, 1e-8);
+  EXPECT_EQ(cfg.edge_jitter_seed, 3u);
   EXPECT_EQ(cfg.line_error_rad.size(), 4u);
   EXPECT_EQ(cfg.line_error_seed, 7u);
   EXPECT_EQ(cfg.median_length, 5u);
@@ -53,8 +55,10 @@ TEST(EncoderConfig, ReadsEveryKey) {
 TEST(EncoderConfig, ReportsEachBadKeyWithItsPointer) {
   EncoderConfig cfg;
   const auto p = parse(R"({"lines_per_rev": 0, "counter_clock_hz": -5, "median_length": 4, "glitch_tolerance": 1.5,
-      "bogus": 1})",
+      "bogus": 1, "edge_jitter_s": -1e-9, "edge_jitter_seed": -2})",
                        cfg);
+  EXPECT_TRUE(has_pointer(p, "/channels/0/encoder/edge_jitter_s"));
+  EXPECT_TRUE(has_pointer(p, "/channels/0/encoder/edge_jitter_seed"));
   EXPECT_TRUE(has_pointer(p, "/channels/0/encoder/lines_per_rev")) << p.format("t");
   EXPECT_TRUE(has_pointer(p, "/channels/0/encoder/counter_clock_hz"));
   EXPECT_TRUE(has_pointer(p, "/channels/0/encoder/median_length"));
@@ -75,6 +79,9 @@ TEST(EncoderConfig, RefusesLineErrorsThatReorderEdges) {
   EncoderConfig bad;
   bad.line_error_rad = {0.1};
   EXPECT_THROW(encoder::validate(bad), std::invalid_argument);
+  EncoderConfig noisy;
+  noisy.edge_jitter_s = 2e-3;  // longer than any sensible edge interval
+  EXPECT_THROW(encoder::validate(noisy), std::invalid_argument);
 }
 
 TEST(EncoderConfig, GeneratedLineErrorsAreDeterministicZeroMeanWithTheRms) {

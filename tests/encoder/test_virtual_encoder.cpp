@@ -191,3 +191,60 @@ TEST(VirtualEncoder, IgnoresNonIncreasingTimesAndStartsMidRevolution) {
   EXPECT_EQ(edges[1].ticks, static_cast<std::uint32_t>(std::floor(1.5 * pitch * 80e6)) -
                                 static_cast<std::uint32_t>(std::floor(0.5 * pitch * 80e6)));
 }
+
+// Edge jitter: each edge is latched at t + N(0, σ²). With σ much larger than the counter period the
+// latch error is (nearly) Gaussian, so the tick-count error n_i − (t_i − t_(i−1)) f has the rms of a
+// difference of two independent latch errors: √2 σ f; the true edge times are untouched.
+TEST(VirtualEncoder, EdgeJitterHasTheConfiguredRmsAndKeepsEdgesInOrder) {
+  EncoderConfig cfg;
+  cfg.edge_jitter_s = 200e-9;  // 16 counter periods at 80 MHz: quantisation adds only 1/12 tick²
+  const Profile p;
+  const auto ideal = run(EncoderConfig{}, p, 0.5, 1e-4);
+  const auto jittered = run(cfg, p, 0.5, 1e-4);
+  ASSERT_EQ(ideal.size(), jittered.size());
+  double sum2 = 0;
+  std::size_t n = 0;
+  for (std::size_t i = 1; i < jittered.size(); ++i) {
+    EXPECT_EQ(jittered[i].t_s, ideal[i].t_s) << i;
+    EXPECT_GT(jittered[i].ticks, 0u) << i;  // never out of order at 45 µs edge spacing
+    const double err = static_cast<double>(jittered[i].ticks) - (ideal[i].t_s - ideal[i - 1].t_s) * cfg.counter_clock_hz;
+    sum2 += err * err;
+    ++n;
+  }
+  const double rms_ticks = std::sqrt(sum2 / static_cast<double>(n));
+  const double expected = std::sqrt(2.0 * std::pow(cfg.edge_jitter_s * cfg.counter_clock_hz, 2) + 1.0 / 6.0);
+  EXPECT_NEAR(rms_ticks, expected, 0.03 * expected);  // ~13 700 edges: 1 % standard error
+}
+
+TEST(VirtualEncoder, EdgeJitterIsDeterministicPerSeed) {
+  EncoderConfig cfg;
+  cfg.edge_jitter_s = 20e-9;
+  const Profile p;
+  const auto a = run(cfg, p, 0.1, 1e-4);
+  const auto b = run(cfg, p, 0.1, 1e-4);
+  cfg.edge_jitter_seed = 2;
+  const auto c = run(cfg, p, 0.1, 1e-4);
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_EQ(a.size(), c.size());
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].latch, b[i].latch) << i;
+    differ += a[i].latch != c[i].latch ? 1 : 0;
+  }
+  EXPECT_GT(differ, a.size() / 2);
+}
+
+// A jitter as large as the edge spacing cannot reorder edges: a latch never precedes the last one.
+TEST(VirtualEncoder, HugeJitterNeverReordersEdges) {
+  EncoderConfig cfg;
+  cfg.edge_jitter_s = 100e-6;  // twice the edge spacing
+  const Profile p;
+  const auto edges = run(cfg, p, 0.05, 1e-4);
+  ASSERT_GT(edges.size(), 100u);
+  std::uint64_t total = 0;
+  for (std::size_t i = 1; i < edges.size(); ++i) {
+    total += edges[i].ticks;
+    EXPECT_LT(edges[i].ticks, 0x80000000u) << "negative interval at edge " << i;
+  }
+  EXPECT_GT(total, 0u);
+}

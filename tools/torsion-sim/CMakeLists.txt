@@ -1,12 +1,8 @@
 # SPDX-License-Identifier: Apache-2.0
 # torsion-sim: the virtual gearbox from the shell (docs/model.md, BRIEF.md contract).
 add_executable(torsion-sim main.cpp sim_output.cpp sim_run.cpp)
-target_link_libraries(torsion-sim PRIVATE torsion::model CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(torsion-sim PRIVATE torsion::model torsion::encoder CLI11::CLI11 nlohmann_json::nlohmann_json
                       PkgConfig::SNDFILE torsion_warnings)
-if(TARGET torsion_encoder)
-  target_link_libraries(torsion-sim PRIVATE torsion::encoder)
-  target_compile_definitions(torsion-sim PRIVATE TORSION_SIM_HAVE_ENCODER=1)
-endif()
 # Where the shipped gearbox file is found: beside an installed binary, else in this source tree.
 target_compile_definitions(torsion-sim PRIVATE
   TORSION_SIM_SOURCE_CONFIG="${PROJECT_SOURCE_DIR}/configs/paper-gearbox.json"

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "config/json_reader.hpp"
+#include "encoder/encoder_config.hpp"
 #include "model/gearbox_config.hpp"
 #include "model/gearbox_simulator.hpp"
 #include "sim_output.hpp"
@@ -75,6 +76,8 @@ int main(int argc, char** argv) {
   std::string config_path, out, edges;
   std::uint32_t lines = 5000;
   double counter_hz = 80e6;
+  double noise_rad_s = 0.005;
+  double edge_jitter_ns = encoder::kTypicalEdgeJitterS * 1e9;
   bool json = false, frequencies = false, depth_sweep = false, no_progress = false;
   std::vector<double> sweep_depths_mm{0.005, 0.01, 0.02, 0.03, 0.05, 0.1, 0.2, 0.4};
   app.add_option("--fault", faults, "faults to seed: none, slip, inner, outer, ball (repeat or comma-separate)")
@@ -89,12 +92,22 @@ int main(int argc, char** argv) {
   app.add_option("--config", config_path, "gearbox file (default: the shipped paper-gearbox.json)")
       ->check(CLI::ExistingFile);
   app.add_option("--out", out, "carrier IAS file: .wav (float32) or .csv; a .json sidecar is written beside it");
+  app.add_option("--noise-rad-s", noise_rad_s,
+                 "white measurement noise (rms, rad/s) added to the --out IAS, as every measured IAS has: the "
+                 "default is of the order of the eq. 40 quantisation of the paper's encoder (R = 5000, 80 MHz: "
+                 "steps of 7.5e-3 rad/s); 0 writes the model's exact IAS (the paper's Table 1 signals, whose "
+                 "healthy case is a set of exact lines that any line detector reads as a fault)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1e3));
   app.add_option("--rate-hz", rate_hz, "output sample rate (default: the config's simulation.output_rate_hz)")
       ->check(CLI::Range(100.0, 1e6));
   app.add_option("--settle-s", settle_s, "start-up transient to discard (default: the config's)")->check(CLI::Range(0.0, 1e4));
   app.add_option("--edges", edges, "encoder edge file (CSV of counter-card tick counts)");
   app.add_option("--lines", lines, "encoder lines per revolution for --edges")->check(CLI::Range(1u, 1000000u));
   app.add_option("--counter-hz", counter_hz, "counter clock for --edges")->check(CLI::Range(1.0, 1e12));
+  app.add_option("--edge-jitter-ns", edge_jitter_ns, "rms edge-timing noise of the encoder for --edges (0: ideal)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1e6));
   app.add_flag("--json", json, "print a JSON summary on stdout");
   app.add_flag("--frequencies", frequencies, "print the kinematic frequencies as JSON (and exit unless --out/--edges)");
   app.add_flag("--depth-sweep", depth_sweep, "rerun the inner-race case over several depths (Fig. 17) and print a table");
@@ -195,6 +208,8 @@ int main(int argc, char** argv) {
     o.edges = edges;
     o.encoder_lines = lines;
     o.counter_clock_hz = counter_hz;
+    o.edge_jitter_s = edge_jitter_ns * 1e-9;
+    o.measurement_noise_rad_s = noise_rad_s;
     o.progress = tty;
     const auto r = sim::run_simulation(cfg, o);
     if (!out.empty()) {
@@ -206,7 +221,9 @@ int main(int argc, char** argv) {
                 std::to_string(s.depth_m * 1e3) + " mm deep, " + std::to_string(s.length_m * 1e3) + " mm long)";
       }
       if (cfg.faults.slip.model != model::SlipModel::none) note += ", slippage";
-      note += "; seed " + std::to_string(seed) + "; shaft_speed_hz is f_o^c";
+      note += "; seed " + std::to_string(seed) + "; measurement noise " +
+              (noise_rad_s > 0 ? std::to_string(noise_rad_s) + " rad/s rms" : std::string("none (the model's exact IAS)")) +
+              "; shaft_speed_hz is f_o^c";
       const auto meta = sim::sidecar(std::filesystem::path(out).filename().string(), cfg.simulation.output_rate_hz, cfg,
                                      r.frequencies, note);
       const std::string sp = sim::sidecar_path(out);

@@ -7,14 +7,12 @@
 #include <cstdio>
 #include <memory>
 #include <numbers>
+#include <random>
 #include <stdexcept>
 #include <vector>
 
-#include "sim_output.hpp"
-
-#ifdef TORSION_SIM_HAVE_ENCODER
 #include "encoder/virtual_encoder.hpp"
-#endif
+#include "sim_output.hpp"
 
 namespace torsion::sim {
 
@@ -29,6 +27,22 @@ void draw_progress(const std::string& label, double done_s, double total_s, doub
                static_cast<int>(frac * 100), done_s, total_s, wall_s > 0 ? done_s / wall_s : 0.0);
   std::fflush(stderr);
 }
+// White Gaussian measurement noise (Box–Muller on the raw 64-bit engine: the same file on every
+// standard library for a given seed).
+class WhiteNoise {
+ public:
+  WhiteNoise(double rms, std::uint64_t seed) : rms_(rms), rng_(seed ^ 0x9e3779b97f4a7c15ULL) {}
+  double next() {
+    auto uniform = [this] { return (static_cast<double>(rng_() >> 11) + 0.5) * 0x1.0p-53; };
+    const double u1 = uniform();
+    return rms_ * std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * uniform());
+  }
+
+ private:
+  double rms_;
+  std::mt19937_64 rng_;
+};
+
 }  // namespace
 
 RunSummary run_simulation(const model::GearboxConfig& config, const RunOptions& o) {
@@ -43,12 +57,13 @@ RunSummary run_simulation(const model::GearboxConfig& config, const RunOptions& 
   std::unique_ptr<IasWriter> writer;
   if (!o.out.empty()) writer = std::make_unique<IasWriter>(o.out, fs);
   std::FILE* edges = nullptr;
-#ifdef TORSION_SIM_HAVE_ENCODER
   std::unique_ptr<encoder::VirtualEncoder> enc;
   if (!o.edges.empty()) {
     encoder::EncoderConfig ec;
     ec.lines_per_rev = o.encoder_lines;
     ec.counter_clock_hz = o.counter_clock_hz;
+    ec.edge_jitter_s = o.edge_jitter_s;
+    ec.edge_jitter_seed = o.seed;
     ec.nominal_shaft_hz = sim.stats().static_speed_rad_s / (2 * std::numbers::pi);
     if (auto warn = encoder::check_counter_clock(ec)) std::fprintf(stderr, "torsion-sim: warning: %s\n", warn->c_str());
     enc = std::make_unique<encoder::VirtualEncoder>(ec);
@@ -57,9 +72,8 @@ RunSummary run_simulation(const model::GearboxConfig& config, const RunOptions& 
     std::fprintf(edges, "# lines_per_rev=%u counter_clock_hz=%.0f\nedge_index,line,latch,ticks\n", o.encoder_lines,
                  o.counter_clock_hz);
   }
-#else
-  if (!o.edges.empty()) throw std::runtime_error("--edges: this torsion-sim was built without libcore/encoder");
-#endif
+  WhiteNoise noise(o.measurement_noise_rad_s, o.seed);
+  std::vector<model::CarrierSample> measured;  // what is written when there is measurement noise
 
   // Moments about the static speed (deviations are small: no cancellation).
   const double ref = sim.stats().static_speed_rad_s;
@@ -82,8 +96,13 @@ RunSummary run_simulation(const model::GearboxConfig& config, const RunOptions& 
       lo = std::min(lo, x.speed_rad_s);
       hi = std::max(hi, x.speed_rad_s);
     }
-    if (writer) writer->write(buf);
-#ifdef TORSION_SIM_HAVE_ENCODER
+    if (writer && o.measurement_noise_rad_s > 0) {
+      measured = buf;
+      for (auto& x : measured) x.speed_rad_s += noise.next();
+      writer->write(measured);
+    } else if (writer) {
+      writer->write(buf);
+    }
     if (enc) {
       for (const auto& x : buf) {
         enc->push(encoder::CarrierState{x.t_s, x.angle_rad, x.speed_rad_s}, [&](const encoder::EncoderEdge& e) {
@@ -92,7 +111,6 @@ RunSummary run_simulation(const model::GearboxConfig& config, const RunOptions& 
       }
       r.edges = enc->edges();
     }
-#endif
     done += n;
     const auto now = std::chrono::steady_clock::now();
     if (o.progress && (now - last_draw > std::chrono::milliseconds(200) || done == total)) {

@@ -16,6 +16,8 @@ struct RunOptions {
   std::string edges;         // "" = no edge file
   std::uint32_t encoder_lines = 5000;
   double counter_clock_hz = 80e6;
+  double edge_jitter_s = 0.0;           // --edges: the virtual encoder's edge-timing noise
+  double measurement_noise_rad_s = 0.0; // --out: white noise added to the written IAS (seeded by seed)
   bool progress = false;     // progress bar on stderr
   std::string label;         // shown beside the progress bar
 };
@@ -29,7 +31,7 @@ struct RunSummary {
   double rhs_evals_per_sim_s = 0;
   double time_step_s = 0;
   double highest_mode_hz = 0;
-  double kurtosis_raw = 0;       // of the raw carrier IAS
+  double kurtosis_raw = 0;       // of the raw carrier IAS (the model's, before measurement noise)
   double rms_deviation_rad_s = 0;
   double peak_to_peak_rad_s = 0;
   std::uint64_t samples = 0;
