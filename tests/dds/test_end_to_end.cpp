@@ -33,33 +33,67 @@ std::vector<nlohmann::json> run_sub(const std::string& args) {
   return out;
 }
 
-TEST(EndToEnd, SubscriberSeesTheSeededInnerRaceFault) {
-  const auto config = dds::test::unique_config();
-  torsion::config::Problems problems;
-  nlohmann::json doc = torsion::config::load_document(std::string(TORSION_SOURCE_DIR) + "/configs/torsiond.json", problems);
-  ASSERT_TRUE(problems.empty()) << problems.format("configs/torsiond.json");
-  ASSERT_EQ(doc["sources"][0]["options"]["fault"], "inner");  // the demo's seeded fault
-  doc["plugin_dir"] = TORSION_PLUGIN_BUILD_DIR;
-  doc["dds"]["domain_id"] = config.domain_id;
-  doc["dds"]["partition"] = config.partition;
-  doc["status_period_s"] = 0.5;
-  const std::string path = std::string(TORSION_BINARY_DIR) + "/tests/dds/e2e-" + std::to_string(getpid()) + ".json";
-  std::ofstream(path) << doc.dump(2);
-
-  const pid_t daemon = fork();
-  ASSERT_GE(daemon, 0);
-  if (daemon == 0) {
-    execl(TORSIOND_EXE, TORSIOND_EXE, "--config", path.c_str(), "--log-level", "warn", static_cast<char*>(nullptr));
-    _exit(127);
+// torsiond with configs/torsiond.json, on its own domain and partition, changed by `edit`.
+class Daemon {
+ public:
+  template <class Edit>
+  explicit Daemon(Edit edit) : config_(dds::test::unique_config()) {
+    torsion::config::Problems problems;
+    doc_ = torsion::config::load_document(std::string(TORSION_SOURCE_DIR) + "/configs/torsiond.json", problems);
+    EXPECT_TRUE(problems.empty()) << problems.format("configs/torsiond.json");
+    doc_["plugin_dir"] = TORSION_PLUGIN_BUILD_DIR;
+    doc_["dds"]["domain_id"] = config_.domain_id;
+    doc_["dds"]["partition"] = config_.partition;
+    doc_["status_period_s"] = 0.5;
+    edit(doc_);
+    path_ = std::string(TORSION_BINARY_DIR) + "/tests/dds/e2e-" + std::to_string(getpid()) + "-" +
+            std::to_string(config_.domain_id) + ".json";
+    std::ofstream(path_) << doc_.dump(2);
+    pid_ = fork();
+    if (pid_ == 0) {
+      execl(TORSIOND_EXE, TORSIOND_EXE, "--config", path_.c_str(), "--log-level", "warn", static_cast<char*>(nullptr));
+      _exit(127);
+    }
   }
-  const std::string where = " --domain " + std::to_string(config.domain_id) + " --partition " + config.partition;
+  ~Daemon() {
+    if (pid_ > 0 && exit_status_ < 0) (void)stop();
+    std::remove(path_.c_str());
+  }
+  Daemon(const Daemon&) = delete;
+  Daemon& operator=(const Daemon&) = delete;
+
+  [[nodiscard]] bool started() const { return pid_ > 0; }
+  [[nodiscard]] const nlohmann::json& config() const { return doc_; }
+  // torsion-sub's arguments that select this daemon's domain and partition.
+  [[nodiscard]] std::string where() const {
+    return " --domain " + std::to_string(config_.domain_id) + " --partition " + config_.partition;
+  }
+  // SIGINT and wait: the wait status.
+  int stop() {
+    kill(pid_, SIGINT);
+    int wstatus = 0;
+    waitpid(pid_, &wstatus, 0);
+    exit_status_ = wstatus;
+    return wstatus;
+  }
+
+ private:
+  dds::DdsConfig config_;
+  nlohmann::json doc_;
+  std::string path_;
+  pid_t pid_ = -1;
+  int exit_status_ = -1;
+};
+
+TEST(EndToEnd, SubscriberSeesTheSeededInnerRaceFault) {
+  Daemon daemon([](nlohmann::json&) {});
+  ASSERT_TRUE(daemon.started());
+  ASSERT_EQ(daemon.config()["sources"][0]["options"]["fault"], "inner");  // the demo's seeded fault
+  const std::string where = daemon.where();
   // A window is 65536 samples at ~22 kHz with a hop of half of it: ~1.5 s per window.
   const auto indicators = run_sub("--topic indicators --count 8 --timeout 90" + where);
   const auto status = run_sub("--topic status --count 1 --timeout 10" + where);
-  kill(daemon, SIGINT);
-  int wstatus = 0;
-  waitpid(daemon, &wstatus, 0);
-  std::remove(path.c_str());
+  const int wstatus = daemon.stop();
 
   ASSERT_EQ(indicators.size(), 8U) << "torsiond published fewer than 8 windows in 90 s";
   int inner = 0;
@@ -78,6 +112,36 @@ TEST(EndToEnd, SubscriberSeesTheSeededInnerRaceFault) {
   // The newest Status may predate the 8th window by up to a status period (0.5 s).
   EXPECT_GE(status[0]["channels"][0]["windows"].get<std::uint64_t>(), 7U);
   EXPECT_GT(status[0]["published"].get<std::uint64_t>(), 8U);
+  EXPECT_TRUE(WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 0) << "torsiond exit status " << wstatus;
+}
+
+// A ring forced to overrun: the gearbox runs 10x faster (219 k edges/s) into a 1024-sample ring that
+// the analysis thread cannot drain while it analyses a window (~5-10 ms: 1100-2200 edges). Every
+// eviction is counted and reaches a subscriber of Status by its reason; the windows that lost data
+// are skipped by the gap policy and counted too, and the daemon keeps publishing.
+TEST(EndToEnd, StatusShowsTheDropsOfAnOverrunRing) {
+  Daemon daemon([](nlohmann::json& doc) {
+    doc["sources"][0]["options"]["speed_factor"] = 10.0;
+    doc["channels"][0]["ring"] = {{"capacity", 1024}, {"overrun", "drop_oldest"}};
+  });
+  ASSERT_TRUE(daemon.started());
+  // The first Status samples may come before any window: wait until a few have been analysed.
+  std::vector<nlohmann::json> status;
+  for (int attempt = 0; attempt < 40; ++attempt) {
+    status = run_sub("--topic status --count 1 --timeout 10" + daemon.where());
+    if (status.size() == 1 && status[0]["channels"].size() == 1 &&
+        status[0]["channels"][0]["windows_skipped"].get<std::uint64_t>() +
+                status[0]["channels"][0]["windows"].get<std::uint64_t>() >= 3)
+      break;
+    sleep(1);
+  }
+  const int wstatus = daemon.stop();
+  ASSERT_EQ(status.size(), 1U) << "no Status sample";
+  const auto& ch = status[0]["channels"][0];
+  ASSERT_TRUE(ch["drops"].contains("ring_overrun_oldest")) << ch.dump();
+  EXPECT_GT(ch["drops"]["ring_overrun_oldest"].get<std::uint64_t>(), 0U) << "Status shows no ring_overrun_oldest drops: " << ch.dump();
+  EXPECT_EQ(ch["ring_capacity"], 1024U);
+  EXPECT_GT(ch["windows_skipped"].get<std::uint64_t>(), 0U) << ch.dump();
   EXPECT_TRUE(WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 0) << "torsiond exit status " << wstatus;
 }
 
