@@ -12,30 +12,15 @@
 #ifndef TORSIOND_DEFAULT_CONFIG
 #define TORSIOND_DEFAULT_CONFIG "/etc/torsion/torsiond.json"
 #endif
-#ifndef TORSIOND_HAVE_PIPELINE
-#define TORSIOND_HAVE_PIPELINE 0
-#endif
-#ifndef TORSIOND_HAVE_PUBLISHER
-#define TORSIOND_HAVE_PUBLISHER 0
-#endif
 
 namespace torsion::daemon::app {
 
 const char* default_config_path() noexcept { return TORSIOND_DEFAULT_CONFIG; }
 
 std::string version_text() {
-  const ConfigPartsPresent typed;
-  std::string text = std::string("torsiond ") + TORSIOND_VERSION + "\n";
-  text += "parts: pipeline ";
-  text += TORSIOND_HAVE_PIPELINE ? "yes" : "no";
-  text += ", dds publisher ";
-  text += TORSIOND_HAVE_PUBLISHER ? "yes" : "no";
-  text += "\ntyped config sections:";
-  text += typed.encoder ? " encoder" : "";
-  text += typed.io ? " ring window" : "";
-  text += typed.diag ? " machine chain diagnosis" : "";
-  text += typed.dds ? " dds" : "";
-  return text;
+  return std::string("torsiond ") + TORSIOND_VERSION +
+         "\nparts: pipeline yes, dds publisher yes"
+         "\ntyped config sections: encoder ring window machine chain diagnosis dds";
 }
 
 std::optional<int> parse_cli(int argc, const char* const* argv, CliOptions& options, std::ostream& out,

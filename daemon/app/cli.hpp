@@ -23,7 +23,7 @@ struct CliOptions {
 
 // The compiled-in default for --config: <sysconfdir>/torsion/torsiond.json (/etc/... for /usr).
 [[nodiscard]] const char* default_config_path() noexcept;
-// "torsiond 0.1.0" plus the config sections typed in this build and the parts linked in.
+// "torsiond 0.1.0", then the parts and the typed config sections (every build has all of them).
 [[nodiscard]] std::string version_text();
 
 // Parses the command line. Returns an exit status when the program must stop now (--help and

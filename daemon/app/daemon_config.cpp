@@ -42,6 +42,15 @@ void check_identifier(ObjectReader& r, const char* key, const std::string& value
   }
 }
 
+// A sub-section owned by another part: `parse` (the owner's parse function) reads the nested
+// object and calls finish() itself, so its problems carry their full pointers.
+template <class T>
+void read_section(ObjectReader& parent, const char* key, T& out, void (*parse)(ObjectReader&, T&)) {
+  ObjectReader r = parent.object(key);
+  if (!r.valid()) return;  // not an object: already reported
+  parse(r, out);
+}
+
 void read_source(const json& value, const std::string& pointer, Problems& problems, SourceConfig& out) {
   ObjectReader r(value, pointer, problems);
   r.required("name", out.name);
@@ -66,12 +75,12 @@ void read_channel(const json& value, const std::string& pointer, Problems& probl
   r.optional("source_channel", out.source_channel, Range::closed(0, kMaxSourceChannel));
   r.optional_enum("input", out.input,
                   {{"encoder_ticks", ChannelInput::kEncoderTicks}, {"ias", ChannelInput::kIas}});
-  read_encoder(r, "encoder", out.encoder);
-  read_ring(r, "ring", out.ring);
-  read_window(r, "window", out.window);
-  read_machine(r, "machine", out.machine);
-  read_chain(r, "chain", out.chain);
-  read_diagnosis(r, "diagnosis", out.diagnosis);
+  read_section(r, "encoder", out.encoder, encoder::parse_encoder_config);
+  read_section(r, "ring", out.ring, io::parse_ring_config);
+  read_section(r, "window", out.window, io::parse_window_config);
+  read_section(r, "machine", out.machine, diag::parse_machine_config);
+  read_section(r, "chain", out.chain, diag::parse_chain_params);
+  read_section(r, "diagnosis", out.diagnosis, diag::parse_health_params);
   r.finish();
 }
 
@@ -169,7 +178,7 @@ DaemonConfig parse_daemon_config(const json& document, Problems& problems) {
   root.optional("watchdog_stall_s", cfg.watchdog_stall_s, Range::closed(1.0, 3600.0));
   read_list(root, "sources", kMaxSources, cfg.sources, read_source);
   read_list(root, "channels", kMaxChannels, cfg.channels, read_channel);
-  read_dds(root, "dds", cfg.dds);
+  read_section(root, "dds", cfg.dds, dds::parse_dds_config);
   root.finish();
   if (root.valid()) cross_check(cfg, problems);
   return cfg;

@@ -13,9 +13,7 @@
 //   /channels/N/chain      diag::parse_chain_params
 //   /channels/N/diagnosis  diag::parse_health_params
 //   /dds                   dds::parse_dds_config
-// A sub-section whose parser is not part of this build is kept as raw JSON (checked only to be an
-// object); TORSIOND_HAVE_<PART>_CONFIG says which are typed. Plugin `options` are always raw JSON:
-// the plugin validates them when it is loaded.
+// Plugin `options` stay raw JSON: the plugin validates them when it is loaded.
 //
 // Cross-checks: source names unique; channel names unique; a channel's `source` names a source.
 // Every key is documented in docs/configuration.md.
@@ -27,7 +25,13 @@
 #include <nlohmann/json.hpp>
 
 #include "config/json_reader.hpp"
-#include "daemon/app/config_parts.hpp"
+#include "daemon/dds/dds_config.hpp"
+#include "diag/chain_params.hpp"
+#include "diag/health_monitor.hpp"
+#include "diag/machine_config.hpp"
+#include "encoder/encoder_config.hpp"
+#include "io/ring_config.hpp"
+#include "io/window_scheduler.hpp"
 
 namespace torsion::daemon::app {
 
@@ -66,12 +70,12 @@ struct ChannelConfig {
   std::string source;  // the SourceConfig::name it reads
   int source_channel = 0;
   ChannelInput input = ChannelInput::kEncoderTicks;
-  EncoderSection encoder;
-  RingSection ring;
-  WindowSection window;
-  MachineSection machine;
-  ChainSection chain;
-  DiagnosisSection diagnosis;
+  encoder::EncoderConfig encoder;
+  io::RingConfig ring;
+  io::WindowConfig window;
+  diag::MachineConfig machine;
+  diag::ChainParams chain;
+  diag::HealthMonitorParams diagnosis;
 };
 
 struct DaemonConfig {
@@ -81,7 +85,7 @@ struct DaemonConfig {
   double watchdog_stall_s = 10.0; // no pipeline progress for this long: stop petting the watchdog
   std::vector<SourceConfig> sources;
   std::vector<ChannelConfig> channels;
-  DdsSection dds;
+  dds::DdsConfig dds;
 
   std::string path;  // the file it was loaded from ("" when parsed from a string)
 

@@ -79,8 +79,8 @@ class Daemon {
       return kExitConfigError;
     }
     apply_log_level();
-    spdlog::info("torsiond starting: config {}, {} source(s), {} channel(s); parts: {}", cfg_.path,
-                 cfg_.sources.size(), cfg_.channels.size(), Parts::describe_build());
+    spdlog::info("torsiond starting: config {}, {} source(s), {} channel(s); parts: pipeline and DDS publisher",
+                 cfg_.path, cfg_.sources.size(), cfg_.channels.size());
     log_thread_table();
     int status = kExitOk;
     parts_ = start_parts(cfg_, status);
@@ -149,11 +149,9 @@ class Daemon {
     }
   }
 
-  // True while the pipeline progresses (or there is none). Logs the transitions.
+  // True while the pipeline progresses. Logs the transitions.
   bool check_progress(Clock::time_point now) {
-    const auto progress = parts_->progress();
-    if (!progress) return true;
-    const bool healthy = watchdog_->update(*progress, now);
+    const bool healthy = watchdog_->update(parts_->progress(), now);
     if (!healthy && !stalled_) {
       spdlog::error("pipeline stalled: no progress for {:.1f} s (watchdog_stall_s {}); no more watchdog pings",
                     std::chrono::duration<double>(watchdog_->since_advance(now)).count(), cfg_.watchdog_stall_s);
@@ -203,7 +201,7 @@ class Daemon {
   void apply_log_level() { set_log_level(options_.log_level_override.value_or(cfg_.log_level)); }
 
   void reset_watchdog(Clock::time_point now) {
-    watchdog_.emplace(seconds_to_ns(cfg_.watchdog_stall_s), parts_ ? parts_->progress().value_or(0) : 0, now);
+    watchdog_.emplace(seconds_to_ns(cfg_.watchdog_stall_s), parts_ ? parts_->progress() : 0, now);
     stalled_ = false;
   }
 

@@ -1,13 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The daemon's running parts — pipeline::Pipeline (sources, rings, windows, chains) and
-// dds::Publisher (result ring → topics) — behind one start/stop interface for the lifecycle.
-// A part not linked into this build (TORSIOND_HAVE_PIPELINE / TORSIOND_HAVE_PUBLISHER) is absent:
-// the lifecycle still runs and says so at start-up.
+// dds::Publisher (result ring → topics) — behind one start/stop interface for the lifecycle, which
+// keeps their order right. The parts' headers (DDS, plugin ABI) stay out of this one.
 
 #include <cstdint>
 #include <memory>
-#include <optional>
 #include <string>
 
 #include "daemon/app/daemon_config.hpp"
@@ -26,12 +24,10 @@ class Parts {
   void start();          // pipeline first, then the publisher that drains it; throws on failure
   void stop() noexcept;  // pipeline first (no new results), then the publisher drains and stops
 
-  // Pipeline progress counter, or nullopt when there is no pipeline (then nothing can stall).
-  [[nodiscard]] std::optional<std::uint64_t> progress() const noexcept;
+  // The pipeline's progress counter (pipeline::Pipeline::progress) for the stall watchdog.
+  [[nodiscard]] std::uint64_t progress() const noexcept;
   // One line of counters for the periodic status log.
   [[nodiscard]] std::string status_line() const;
-  // "pipeline + dds publisher", "pipeline only", "no parts (...)": for the start-up log.
-  [[nodiscard]] static std::string describe_build();
 
  private:
   struct Impl;

@@ -4,19 +4,11 @@
 #include <exception>
 #include <string>
 
-#ifndef TORSIOND_HAVE_PIPELINE
-#define TORSIOND_HAVE_PIPELINE 0
-#endif
-#if TORSIOND_HAVE_PIPELINE
 #include "daemon/pipeline/plugin_loader.hpp"
-#endif
 
 namespace torsion::daemon::app {
 
-bool plugin_check_available() noexcept { return TORSIOND_HAVE_PIPELINE != 0; }
-
-void check_plugins([[maybe_unused]] const DaemonConfig& cfg, [[maybe_unused]] config::Problems& problems) {
-#if TORSIOND_HAVE_PIPELINE
+void check_plugins(const DaemonConfig& cfg, config::Problems& problems) {
   namespace pl = torsion::daemon::pipeline;
   const std::string dir = cfg.plugin_dir.empty() ? pl::default_plugin_dir() : cfg.plugin_dir;
   const std::string data_dir = pl::default_data_dir();
@@ -37,7 +29,6 @@ void check_plugins([[maybe_unused]] const DaemonConfig& cfg, [[maybe_unused]] co
       problems.add(at + "/plugin", std::string("plugin \"") + s.plugin + "\" failed: " + e.what());
     }
   }
-#endif
 }
 
 }  // namespace torsion::daemon::app

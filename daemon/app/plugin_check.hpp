@@ -12,9 +12,6 @@
 
 namespace torsion::daemon::app {
 
-// True when this build has the plugin loader (the pipeline part).
-[[nodiscard]] bool plugin_check_available() noexcept;
-
 // Appends every plugin problem of `cfg`'s sources to `problems`. Sources whose `plugin` is not a
 // valid name (already reported by the document check) are skipped.
 void check_plugins(const DaemonConfig& cfg, config::Problems& problems);

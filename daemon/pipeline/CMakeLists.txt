@@ -1,8 +1,8 @@
 # SPDX-License-Identifier: Apache-2.0
 # The daemon's pipeline: plugin loader, acquisition threads, rings, window scheduling, analysis
 # threads, result ring and status counters. Static library linked by torsiond (daemon/app).
-# daemon_config_adapter.cpp sees app::DaemonConfig with torsiond_config's section definitions
-# (torsiond_config is defined later, in daemon/app; CMake resolves the name at generate time).
+# daemon_config_adapter.cpp maps app::DaemonConfig (torsiond_config, defined later in daemon/app;
+# CMake resolves the name at generate time).
 # The loader alone (dlopen + the C ABI checks), so plugin tests need no analysis code.
 add_library(torsiond_plugin_loader STATIC plugin_loader.cpp)
 target_include_directories(torsiond_plugin_loader PUBLIC ${PROJECT_SOURCE_DIR})

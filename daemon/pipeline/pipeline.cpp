@@ -96,7 +96,7 @@ Pipeline::Pipeline(PipelineConfig cfg, AnalyzerFactory factory) : cfg_(std::move
                          " channel(s); index " + std::to_string(ch.source_channel) + " does not exist");
         continue;
       }
-      const ChannelDescription& d = declared[ch.source_channel];
+      const source::ChannelInfo& d = declared[ch.source_channel];
       if (!kind_fits(ch.input, d.kind)) {
         problems.add(ch.pointer + "/input", std::string("source channel delivers ") + source::channel_kind_name(d.kind) +
                                                 ", which does not fit input '" +

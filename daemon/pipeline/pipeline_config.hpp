@@ -69,8 +69,7 @@ struct PipelineConfig {
   Timing timing;
 };
 
-// Typed view of the daemon document. Sections that F's build keeps as raw JSON are parsed here with
-// their owners' parse functions; every problem is thrown at once as config::ConfigError.
+// Typed view of the daemon document, whose sections load_daemon_config already parsed and checked.
 PipelineConfig from_daemon_config(const app::DaemonConfig& cfg);
 
 }  // namespace torsion::daemon::pipeline

@@ -132,7 +132,7 @@ SourceInstance::SourceInstance(std::shared_ptr<PluginModule> module, const std::
       handle_ = nullptr;
       throw PluginError(where + ": channel_info(" + std::to_string(i) + ") failed: " + source::status_name(ci));
     }
-    ChannelDescription d;
+    source::ChannelInfo d;
     d.name = info.name != nullptr ? info.name : "ch" + std::to_string(i);
     d.kind = static_cast<torsion_channel_kind>(info.kind);
     d.clock = static_cast<torsion_clock>(info.clock);

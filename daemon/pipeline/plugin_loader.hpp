@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "config/json_reader.hpp"
+#include "source/plugin.hpp"
 #include "source/source_api.h"
 
 namespace torsion::daemon::pipeline {
@@ -66,15 +67,6 @@ class PluginModule {
   bool pinned_ = false;
 };
 
-struct ChannelDescription {
-  std::string name;
-  torsion_channel_kind kind = TORSION_CHANNEL_ENCODER_LATCH;
-  torsion_clock clock = TORSION_CLOCK_MONOTONIC;
-  double nominal_rate_hz = 0.0;
-  double counter_clock_hz = 0.0;
-  std::uint32_t lines_per_rev = 0;
-};
-
 class SourceInstance {
  public:
   // create(): options are serialised to JSON; the plugin's problems come back with
@@ -86,7 +78,8 @@ class SourceInstance {
   SourceInstance(const SourceInstance&) = delete;
   SourceInstance& operator=(const SourceInstance&) = delete;
 
-  [[nodiscard]] const std::vector<ChannelDescription>& channels() const noexcept { return channels_; }
+  // The channels the plugin declared (channel_info), in index order; at least one.
+  [[nodiscard]] const std::vector<source::ChannelInfo>& channels() const noexcept { return channels_; }
   [[nodiscard]] PluginModule& module() noexcept { return *module_; }
   [[nodiscard]] const std::string& source_name() const noexcept { return source_name_; }
 
@@ -112,7 +105,7 @@ class SourceInstance {
   std::string data_dir_;
   torsion_source_host host_{};
   torsion_source_handle* handle_ = nullptr;
-  std::vector<ChannelDescription> channels_;
+  std::vector<source::ChannelInfo> channels_;
   std::vector<config::Problem> problems_;
   std::string options_pointer_;
   bool abandoned_ = false;

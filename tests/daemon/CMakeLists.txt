@@ -8,12 +8,10 @@ target_link_libraries(torsiond_test_process PRIVATE torsion_warnings)
 
 foreach(t torsiond_cli torsiond_lifecycle)
   torsion_add_gtest(test_${t} SOURCES test_${t}.cpp
-                    LIBS torsiond_test_process torsiond_config nlohmann_json::nlohmann_json
+                    LIBS torsiond_test_process nlohmann_json::nlohmann_json
                     LABELS daemon TIMEOUT 120)
   target_compile_definitions(test_${t} PRIVATE TORSIOND_PATH="$<TARGET_FILE:torsiond>"
                                                TORSION_VERSION="${PROJECT_VERSION}")
-  # TORSIOND_HAVE_PIPELINE / _PUBLISHER: which parts this torsiond has (plugin checks, DDS).
-  target_compile_definitions(test_${t} PRIVATE $<TARGET_PROPERTY:torsiond_app,INTERFACE_COMPILE_DEFINITIONS>)
   add_dependencies(test_${t} torsiond)
   if(TARGET torsion-source-simulator)
     add_dependencies(test_${t} torsion-source-simulator)  # the shipped config's source

@@ -64,11 +64,7 @@ TEST(DaemonConfig, ShippedConfigIsValid) {
   EXPECT_NE(cfg.find_source(cfg.channels[0].source), nullptr);
   EXPECT_GT(cfg.status_period_s, 0.0);
   EXPECT_GT(cfg.watchdog_stall_s, 0.0);
-#if TORSIOND_HAVE_DDS_CONFIG
   EXPECT_EQ(cfg.dds.network, "loopback") << "the shipped config must keep DDS on loopback";
-#else
-  EXPECT_EQ(cfg.dds.value("network", "loopback"), "loopback");
-#endif
 }
 
 TEST(DaemonConfig, DefaultsApplyWhenOptionalKeysAreAbsent) {
@@ -118,9 +114,7 @@ TEST(DaemonConfig, UnknownKeysAreRefusedAtEveryLevel) {
   EXPECT_TRUE(has_problem(p, "/bogus", "unknown key"));
   EXPECT_TRUE(has_problem(p, "/sources/0/sample_rate", "unknown key"));
   EXPECT_TRUE(has_problem(p, "/channels/0/windw", "unknown key"));
-#if TORSIOND_HAVE_DDS_CONFIG
   EXPECT_TRUE(has_problem(p, "/dds/domian_id", "unknown key"));
-#endif
 }
 
 TEST(DaemonConfig, CommentKeysAreAccepted) {

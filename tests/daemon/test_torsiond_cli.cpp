@@ -52,6 +52,7 @@ TEST(TorsiondCli, VersionExitsZero) {
   const auto r = run({kTorsiond, "--version"});
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(contains(r.out, std::string("torsiond ") + TORSION_VERSION)) << r.out;
+  EXPECT_TRUE(contains(r.out, "parts: pipeline yes, dds publisher yes")) << r.out;
 }
 
 TEST(TorsiondCli, UnknownFlagIsAUsageError) {
@@ -88,10 +89,8 @@ TEST(TorsiondCli, CheckConfigNamesEveryProblemAndExitsTwo) {
   doc["status_period_s"] = "1.0";                 // a string where a number belongs
   doc["channels"][0]["source_channel"] = -1;      // negative
   std::vector<std::string> expected = {"/sources/0/sample_rate", "/status_period_s", "/channels/0/source_channel"};
-#if TORSIOND_HAVE_ENCODER_CONFIG
   doc["channels"][0]["encoder"]["counter_clock_hz"] = -80e6;  // a negative rate, in a sub-section
   expected.push_back("/channels/0/encoder/counter_clock_hz");
-#endif
   write_file(path, doc.dump(2));
   const auto r = run({kTorsiond, "--check-config", path});
   EXPECT_EQ(r.status, 2);
@@ -108,9 +107,6 @@ TEST(TorsiondCli, CheckConfigNamesEveryProblemAndExitsTwo) {
 // The second stage of --check-config: the plugin validates its own options, and a plugin that
 // cannot be loaded is reported at /sources/N/plugin.
 TEST(TorsiondCli, CheckConfigAsksThePluginAboutItsOptions) {
-#if !TORSIOND_HAVE_PIPELINE
-  GTEST_SKIP() << "this torsiond has no pipeline part: plugins are not checked";
-#else
   if (!std::ifstream(std::string(TORSION_PLUGIN_BUILD_DIR) + "/libtorsion-source-simulator.so"))
     GTEST_SKIP() << "the simulator plugin is not built";
   TempDir dir;
@@ -135,7 +131,6 @@ TEST(TorsiondCli, CheckConfigAsksThePluginAboutItsOptions) {
   EXPECT_EQ(r.status, 2);
   EXPECT_EQ(lines(r.err, path).size(), 1u) << r.err;
   EXPECT_TRUE(contains(r.err, path + ": /status_period_s: ")) << r.err;
-#endif
 }
 
 TEST(TorsiondCli, SkipPluginsNeedsCheckConfig) {
