@@ -7,7 +7,5 @@ function(torsion_add_benchmark name)
 endfunction()
 
 foreach(part model encoder dsp diag io daemon dds)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
-    add_subdirectory(${part})
-  endif()
+  add_subdirectory(${part})
 endforeach()

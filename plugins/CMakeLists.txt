@@ -17,7 +17,5 @@ function(torsion_add_source_plugin name)
 endfunction()
 
 foreach(plugin simulator socketcan counter_card replay)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${plugin}/CMakeLists.txt)
-    add_subdirectory(${plugin})
-  endif()
+  add_subdirectory(${plugin})
 endforeach()

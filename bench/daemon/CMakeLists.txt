@@ -5,6 +5,4 @@ torsion_add_benchmark(bench_daemon_ingest
   LIBS torsiond_pipeline)
 target_compile_definitions(bench_daemon_ingest PRIVATE
   TORSION_PLUGIN_BUILD_DIR="${TORSION_PLUGIN_BUILD_DIR}" TORSION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-if(TARGET torsion-source-simulator)
-  add_dependencies(bench_daemon_ingest torsion-source-simulator)
-endif()
+add_dependencies(bench_daemon_ingest torsion-source-simulator)

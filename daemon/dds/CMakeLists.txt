@@ -35,21 +35,10 @@ target_include_directories(torsiond_dds_topics PUBLIC ${CMAKE_CURRENT_BINARY_DIR
 target_link_libraries(torsiond_dds_topics PUBLIC CycloneDDS::ddsc)
 add_dependencies(torsiond_dds_topics torsion_topics_idl_check)
 
-set(_dds_sources dds_config.cpp entity.cpp topics.cpp json_codec.cpp)
-# The publisher maps the pipeline's records (helper H's daemon/pipeline headers, helper C's
-# diag::WindowResult); it needs their headers only, never their libraries (start(Pipeline&) is a
-# template instantiated by the daemon, which links the pipeline).
-if(EXISTS ${PROJECT_SOURCE_DIR}/daemon/pipeline/result_ring.hpp AND
-   EXISTS ${PROJECT_SOURCE_DIR}/daemon/pipeline/status.hpp AND
-   EXISTS ${PROJECT_SOURCE_DIR}/libcore/diag/window_result.hpp)
-  list(APPEND _dds_sources mapping.cpp publisher.cpp)
-  set_property(GLOBAL PROPERTY TORSION_DDS_HAS_PUBLISHER ON)
-else()
-  message(STATUS "torsiond_dds: pipeline headers absent; building without the publisher")
-  set_property(GLOBAL PROPERTY TORSION_DDS_HAS_PUBLISHER OFF)
-endif()
-
-add_library(torsiond_dds STATIC ${_dds_sources})
+# The publisher maps the pipeline's records (daemon/pipeline headers, diag::WindowResult); it
+# needs their headers only, never their libraries (start(Pipeline&) is a template instantiated by
+# the daemon, which links the pipeline).
+add_library(torsiond_dds STATIC dds_config.cpp entity.cpp topics.cpp json_codec.cpp mapping.cpp publisher.cpp)
 add_library(torsiond::dds ALIAS torsiond_dds)
 target_include_directories(torsiond_dds PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(torsiond_dds

@@ -12,8 +12,5 @@ foreach(t torsiond_cli torsiond_lifecycle)
                     LABELS daemon TIMEOUT 120)
   target_compile_definitions(test_${t} PRIVATE TORSIOND_PATH="$<TARGET_FILE:torsiond>"
                                                TORSION_VERSION="${PROJECT_VERSION}")
-  add_dependencies(test_${t} torsiond)
-  if(TARGET torsion-source-simulator)
-    add_dependencies(test_${t} torsion-source-simulator)  # the shipped config's source
-  endif()
+  add_dependencies(test_${t} torsiond torsion-source-simulator)  # the shipped config's source
 endforeach()

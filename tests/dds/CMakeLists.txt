@@ -6,18 +6,13 @@ torsion_add_gtest(test_dds_roundtrip SOURCES test_dds_roundtrip.cpp LIBS torsion
 torsion_add_gtest(test_torsion_sub SOURCES test_torsion_sub.cpp LIBS torsiond_dds LABELS dds TIMEOUT 120)
 target_compile_definitions(test_torsion_sub PRIVATE TORSION_SUB_EXE="$<TARGET_FILE:torsion-sub>")
 add_dependencies(test_torsion_sub torsion-sub)
-get_property(_dds_has_publisher GLOBAL PROPERTY TORSION_DDS_HAS_PUBLISHER)
-if(_dds_has_publisher)
-  torsion_add_gtest(test_dds_mapping SOURCES test_dds_mapping.cpp LIBS torsiond_dds LABELS dds)
-  torsion_add_gtest(test_dds_publisher SOURCES test_publisher.cpp LIBS torsiond_dds LABELS dds TIMEOUT 120)
-endif()
+torsion_add_gtest(test_dds_mapping SOURCES test_dds_mapping.cpp LIBS torsiond_dds LABELS dds)
+torsion_add_gtest(test_dds_publisher SOURCES test_publisher.cpp LIBS torsiond_dds LABELS dds TIMEOUT 120)
 torsion_add_gtest(test_dds_security SOURCES test_dds_security.cpp LIBS torsiond_dds LABELS dds TIMEOUT 120)
 target_compile_definitions(test_dds_security PRIVATE TORSION_SUB_EXE="$<TARGET_FILE:torsion-sub>")
 add_dependencies(test_dds_security torsion-sub)
-# End to end: needs the daemon (helper F) and the simulator plugin (helper H) in this tree.
-if(TARGET torsiond AND TARGET torsion-source-simulator)
-  torsion_add_gtest(test_dds_end_to_end SOURCES test_end_to_end.cpp LIBS torsiond_dds LABELS "dds;e2e" TIMEOUT 180)
-  target_compile_definitions(test_dds_end_to_end PRIVATE
-    TORSION_SUB_EXE="$<TARGET_FILE:torsion-sub>" TORSIOND_EXE="$<TARGET_FILE:torsiond>")
-  add_dependencies(test_dds_end_to_end torsion-sub torsiond torsion-source-simulator)
-endif()
+# End to end: the daemon on the simulator plugin, torsion-sub as the dashboard.
+torsion_add_gtest(test_dds_end_to_end SOURCES test_end_to_end.cpp LIBS torsiond_dds LABELS "dds;e2e" TIMEOUT 180)
+target_compile_definitions(test_dds_end_to_end PRIVATE
+  TORSION_SUB_EXE="$<TARGET_FILE:torsion-sub>" TORSIOND_EXE="$<TARGET_FILE:torsiond>")
+add_dependencies(test_dds_end_to_end torsion-sub torsiond torsion-source-simulator)

@@ -6,6 +6,4 @@ torsion_add_gtest(test_gearbox_simulator SOURCES test_gearbox_simulator.cpp
                   LIBS torsion::model PkgConfig::FFTW3 TIMEOUT 300)
 torsion_add_gtest(test_model_faults SOURCES test_model_faults.cpp
                   LIBS torsion::model PkgConfig::FFTW3 TIMEOUT 300)
-if(TARGET torsion_encoder)
-  torsion_add_gtest(test_model_encoder SOURCES test_model_encoder.cpp LIBS torsion::model torsion::encoder)
-endif()
+torsion_add_gtest(test_model_encoder SOURCES test_model_encoder.cpp LIBS torsion::model torsion::encoder)

@@ -1,10 +1,8 @@
 # SPDX-License-Identifier: Apache-2.0
 # The offline tools as a user chains them: torsion-sim writes a signal and its sidecar,
 # torsion-analyze reads both.
-if(TARGET torsion-sim AND TARGET torsion-analyze)
-  torsion_add_gtest(test_tools_sim_analyze SOURCES test_sim_analyze.cpp LIBS torsion::signal nlohmann_json::nlohmann_json
-                    TIMEOUT 600)
-  add_dependencies(test_tools_sim_analyze torsion-sim torsion-analyze)
-  target_compile_definitions(test_tools_sim_analyze PRIVATE
-    TORSION_SIM_EXE="$<TARGET_FILE:torsion-sim>" TORSION_ANALYZE_EXE="$<TARGET_FILE:torsion-analyze>")
-endif()
+torsion_add_gtest(test_tools_sim_analyze SOURCES test_sim_analyze.cpp LIBS torsion::signal nlohmann_json::nlohmann_json
+                  TIMEOUT 600)
+add_dependencies(test_tools_sim_analyze torsion-sim torsion-analyze)
+target_compile_definitions(test_tools_sim_analyze PRIVATE
+  TORSION_SIM_EXE="$<TARGET_FILE:torsion-sim>" TORSION_ANALYZE_EXE="$<TARGET_FILE:torsion-analyze>")
