@@ -184,7 +184,8 @@ json to_json(const Status& s) {
                        {"stalls", x.stalls},
                        {"errors", x.errors},
                        {"uptime_s", number(x.uptime_s)},
-                       {"drops", drops_json(x.drops._buffer, x.drops._length)}});
+                       {"drops", drops_json(x.drops._buffer, x.drops._length)},
+                       {"counters", drops_json(x.counters._buffer, x.counters._length)}});
   }
   json channels = json::array();
   for (std::uint32_t i = 0; i < s.channels._length; ++i) {

@@ -196,6 +196,7 @@ StatusBuffers::StatusBuffers()
     : sources(torsion_topics_kMaxStatusSources),
       channels(torsion_topics_kMaxStatusChannels),
       source_drops(torsion_topics_kMaxStatusSources),
+      source_counters(torsion_topics_kMaxStatusSources),
       channel_drops(torsion_topics_kMaxStatusChannels) {}
 
 void to_status(const pipeline::StatusSnapshot& snap, const std::string& node, const PublisherCounters& counters,
@@ -229,6 +230,9 @@ void to_status(const pipeline::StatusSnapshot& snap, const std::string& node, co
     truncated += fill_drops(in.drops, b.source_drops[i], o.drops._buffer, o.drops._length);
     o.drops._maximum = torsion_topics_kMaxDropReasons;
     o.drops._release = false;
+    truncated += fill_drops(in.counters, b.source_counters[i], o.counters._buffer, o.counters._length);
+    o.counters._maximum = torsion_topics_kMaxDropReasons;
+    o.counters._release = false;
   }
   point(out.sources, b.sources.data(), static_cast<std::uint32_t>(ns), static_cast<std::uint32_t>(b.sources.size()));
 

@@ -43,6 +43,7 @@ struct StatusBuffers {
   std::vector<torsion_topics_SourceStatus> sources;
   std::vector<torsion_topics_ChannelStatus> channels;
   std::vector<std::array<torsion_topics_DropCount, torsion_topics_kMaxDropReasons>> source_drops;
+  std::vector<std::array<torsion_topics_DropCount, torsion_topics_kMaxDropReasons>> source_counters;
   std::vector<std::array<torsion_topics_DropCount, torsion_topics_kMaxDropReasons>> channel_drops;
 };
 

@@ -38,6 +38,7 @@ struct Acquisition::Shared {
   // Plugin counters, copied every stats period. Names are written once, before counter_count.
   std::array<std::array<char, 32>, TORSION_SOURCE_MAX_COUNTERS> counter_names{};
   std::array<std::atomic<std::uint64_t>, TORSION_SOURCE_MAX_COUNTERS> counter_values{};
+  std::array<std::uint8_t, TORSION_SOURCE_MAX_COUNTERS> counter_kinds{};  // torsion_counter_kind, with the names
   std::atomic<std::uint32_t> counter_count{0};
 
   mutable std::mutex error_mutex;  // error path only (never taken per sample)
@@ -142,6 +143,7 @@ void poll_stats(Acquisition::Shared& s) noexcept {
   for (std::uint32_t i = known; i < n; ++i) {  // names are fixed once published
     const char* name = st.counters[i].name != nullptr ? st.counters[i].name : "unnamed";
     std::strncpy(s.counter_names[i].data(), name, s.counter_names[i].size() - 1);
+    s.counter_kinds[i] = st.counter_kinds[i];
   }
   for (std::uint32_t i = 0; i < n; ++i) s.counter_values[i].store(st.counters[i].value, std::memory_order_relaxed);
   if (n > known) s.counter_count.store(n, std::memory_order_release);
@@ -383,8 +385,16 @@ SourceStatus Acquisition::status() const {
   if (since != 0 && out.state == RunState::running) out.uptime_s = static_cast<double>(steady_ns() - since) * 1e-9;
   out.drops.push_back({"unrouted_channel", s.unrouted.load(std::memory_order_relaxed)});
   const std::uint32_t n = s.counter_count.load(std::memory_order_acquire);
-  for (std::uint32_t i = 0; i < n; ++i)
-    out.drops.push_back({s.counter_names[i].data(), s.counter_values[i].load(std::memory_order_relaxed)});
+  for (std::uint32_t i = 0; i < n; ++i) {
+    // Losses (and counters of a plugin that does not say what they count) are drops; the rest
+    // (errors, information) are reported beside them, so that drops add up to what was lost.
+    DropCount c{s.counter_names[i].data(), s.counter_values[i].load(std::memory_order_relaxed)};
+    const auto kind = static_cast<torsion_counter_kind>(s.counter_kinds[i]);
+    if (kind == TORSION_COUNTER_ERROR || kind == TORSION_COUNTER_INFO)
+      out.counters.push_back(std::move(c));
+    else
+      out.drops.push_back(std::move(c));
+  }
   return out;
 }
 

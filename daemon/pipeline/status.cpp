@@ -31,9 +31,8 @@ std::uint64_t StatusSnapshot::total_drops() const noexcept {
   for (const auto& c : channels)
     for (const auto& d : c.drops)
       if (is_loss(d.reason)) n += d.count;
-  for (const auto& s : sources)
-    for (const auto& d : s.drops)
-      if (is_loss(d.reason)) n += d.count;
+  for (const auto& s : sources)  // every source drop is a loss: host-side, or a plugin loss counter
+    for (const auto& d : s.drops) n += d.count;
   return n;
 }
 

@@ -38,7 +38,8 @@ struct SourceStatus {
   std::uint64_t stalls = 0;      // times the source went stalled
   std::uint64_t errors = 0;      // failed plugin calls
   double uptime_s = 0.0;         // since the source last started delivering
-  std::vector<DropCount> drops;  // host-side reasons (unrouted_channel) + the plugin's own counters
+  std::vector<DropCount> drops;     // host-side reasons (unrouted_channel) + the plugin's loss counters
+  std::vector<DropCount> counters;  // the plugin's error and information counters
 };
 
 struct ChannelStatus {

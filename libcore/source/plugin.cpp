@@ -2,6 +2,7 @@
 #include "source/plugin.hpp"
 
 #include <algorithm>
+#include <cstddef>
 #include <exception>
 #include <memory>
 #include <new>
@@ -55,11 +56,17 @@ void CounterSet::fill(torsion_source_stats& out) const noexcept {
   out.counter_count = static_cast<std::uint32_t>(count_);
   out.samples_lost = 0;
   out.errors = 0;
+  const bool host_reads_kinds = out.struct_size >= sizeof(torsion_source_stats);
   for (std::size_t i = 0; i < count_; ++i) {
     const std::uint64_t v = value(i);
     out.counters[i] = {names_[i], v};
     if (kinds_[i] == Kind::loss) out.samples_lost += v;
     if (kinds_[i] == Kind::error) out.errors += v;
+    if (host_reads_kinds) {
+      out.counter_kinds[i] = static_cast<std::uint8_t>(kinds_[i] == Kind::loss    ? TORSION_COUNTER_LOSS
+                                                       : kinds_[i] == Kind::error ? TORSION_COUNTER_ERROR
+                                                                                  : TORSION_COUNTER_INFO);
+    }
   }
 }
 
@@ -209,7 +216,9 @@ std::int32_t stop(torsion_source_handle* h) noexcept {
 }
 
 std::int32_t stats(const torsion_source_handle* h, torsion_source_stats* out) noexcept {
-  if (h == nullptr || out == nullptr || out->struct_size < sizeof(torsion_source_stats)) return TORSION_SOURCE_E_ARGUMENT;
+  // A host from before counter_kinds passes the shorter struct: fill_stats leaves the kinds out.
+  if (h == nullptr || out == nullptr || out->struct_size < offsetof(torsion_source_stats, counter_kinds))
+    return TORSION_SOURCE_E_ARGUMENT;
   const Handle& handle = *as_handle(h);
   out->counter_count = 0;
   handle.source->fill_stats(*out);

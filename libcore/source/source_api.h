@@ -133,6 +133,14 @@ typedef struct torsion_source_counter {
   uint64_t value;    /* monotonically non-decreasing over the handle's life                        */
 } torsion_source_counter;
 
+/* What a counter counts: the host reports losses as drops and the rest as plain counters. */
+typedef enum torsion_counter_kind {
+  TORSION_COUNTER_UNSPECIFIED = 0, /* the plugin did not say (it predates counter_kinds): a drop     */
+  TORSION_COUNTER_LOSS = 1,        /* samples or frames lost; sums into samples_lost                 */
+  TORSION_COUNTER_ERROR = 2,       /* recoverable errors (error frames, bad records); sums into errors */
+  TORSION_COUNTER_INFO = 3         /* information, e.g. frames seen or samples generated             */
+} torsion_counter_kind;
+
 typedef struct torsion_source_stats {
   uint32_t struct_size;     /* set by the host to sizeof(torsion_source_stats) before the call   */
   uint32_t counter_count;   /* filled by the plugin: entries used in counters[]                   */
@@ -140,6 +148,11 @@ typedef struct torsion_source_stats {
   uint64_t samples_lost;    /* samples the plugin knows it lost (sum over loss reasons)           */
   uint64_t errors;          /* recoverable errors (sum over error reasons)                        */
   torsion_source_counter counters[TORSION_SOURCE_MAX_COUNTERS]; /* per reason, plugin-defined names */
+  /* Appended within version 1: torsion_counter_kind of each counters[] entry. The host zeroes the
+   * struct; a plugin fills this only when struct_size covers it, and a plugin that predates it
+   * leaves zeros (UNSPECIFIED). The smallest struct_size a plugin accepts is
+   * offsetof(torsion_source_stats, counter_kinds), so old hosts and old plugins keep working.     */
+  uint8_t counter_kinds[TORSION_SOURCE_MAX_COUNTERS];
 } torsion_source_stats;
 
 /* ---- host services ----------------------------------------------------------------------------- */

@@ -161,6 +161,7 @@ pipeline::StatusSnapshot make_snapshot(std::size_t sources, std::size_t channels
     x.input_rate_hz = 1000.0;
     x.samples = 10 + i;
     for (std::size_t d = 0; d < drops; ++d) x.drops.push_back({"reason_" + std::to_string(d), d + 1});
+    x.counters.push_back({"model_samples", 1000 + i});
     s.sources.push_back(x);
   }
   for (std::size_t i = 0; i < channels; ++i) {
@@ -203,6 +204,11 @@ TEST(DdsMapping, StatusCarriesSourcesChannelsAndDrops) {
   const auto j = dds::to_json(st);
   EXPECT_EQ(j["channels"][0]["drops"]["ring_overrun_oldest"], 42);
   EXPECT_EQ(j["sources"][0]["drops"]["reason_0"], 1);
+  // Information counters travel beside the drops, never among them.
+  ASSERT_EQ(st.sources._buffer[1].counters._length, 1U);
+  EXPECT_STREQ(st.sources._buffer[1].counters._buffer[0].reason, "model_samples");
+  EXPECT_EQ(j["sources"][1]["counters"]["model_samples"], 1001);
+  EXPECT_FALSE(j["sources"][1]["drops"].contains("model_samples"));
 }
 
 TEST(DdsMapping, StatusBeyondTheIdlMaximaIsCountedAsTruncated) {

@@ -3,11 +3,14 @@
 // (tests/plugins/modules), with a stand-in for the diagnostic chain.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <numbers>
 
 #include "config/json_reader.hpp"
 #include "pipeline_test_util.hpp"
+#include "source/plugin.hpp"
 
 using namespace torsion::daemon::pipeline;
 using namespace torsion::daemon::pipeline::testing;
@@ -67,6 +70,45 @@ TEST(Pipeline, BrokenSourcesAreContainedAndReported) {
   std::this_thread::sleep_for(200ms);
   EXPECT_GT(find_channel(p.status(), "good_ch").windows, before);
   p.stop();
+}
+
+// A plugin's counters reach Status by what they count: losses with the host's drops, information
+// (and errors) beside them, so that drops add up to what was lost.
+TEST(Pipeline, PluginCountersAreSortedIntoDropsAndCounters) {
+  PipelineConfig cfg = base_config();
+  cfg.sources = {source("good", "test_good", {{"rate_hz", 20000.0}, {"ias", true}})};
+  cfg.channels = {channel("c", 0, ChannelInput::ias, 1024, 512)};
+  Pipeline p(cfg, fake_factory());
+  p.start();
+  ASSERT_TRUE(wait_for(p, [](const StatusSnapshot& s) { return drop(find_source(s, "good").counters, "test_reads") > 2; }, 5s));
+  const SourceStatus src = find_source(p.status(), "good");
+  p.stop();
+  auto has = [](const std::vector<DropCount>& v, const std::string& reason) {
+    return std::any_of(v.begin(), v.end(), [&](const DropCount& d) { return d.reason == reason; });
+  };
+  EXPECT_TRUE(has(src.drops, "test_gap"));          // Kind::loss
+  EXPECT_TRUE(has(src.drops, "unrouted_channel"));  // the host's own
+  EXPECT_FALSE(has(src.drops, "test_reads"));       // Kind::info
+  EXPECT_FALSE(has(src.counters, "test_gap"));
+}
+
+// The stats struct grew counter_kinds within ABI version 1: a host that passes the shorter struct
+// still gets its counters (without kinds), one that passes less is refused.
+TEST(Pipeline, CounterKindsAreWrittenOnlyWhenTheHostsStructHasThem) {
+  torsion::source::CounterSet set;
+  (void)set.add("lost", torsion::source::CounterSet::Kind::loss);
+  (void)set.add("seen", torsion::source::CounterSet::Kind::info);
+  torsion_source_stats full{};
+  full.struct_size = sizeof full;
+  set.fill(full);
+  EXPECT_EQ(full.counter_kinds[0], TORSION_COUNTER_LOSS);
+  EXPECT_EQ(full.counter_kinds[1], TORSION_COUNTER_INFO);
+  torsion_source_stats old{};
+  old.struct_size = offsetof(torsion_source_stats, counter_kinds);
+  old.counter_kinds[1] = 0xAB;  // beyond what an old host owns: must stay untouched
+  set.fill(old);
+  EXPECT_EQ(old.counter_count, 2U);
+  EXPECT_EQ(old.counter_kinds[1], 0xAB);
 }
 
 TEST(Pipeline, ThrowingReadDisablesOnlyThatSource) {

@@ -37,12 +37,14 @@ class TestGood final : public torsion::source::Source {
       channels_.push_back(c);
     }
     gap_counter_ = counters_.add("test_gap", torsion::source::CounterSet::Kind::loss);
+    reads_counter_ = counters_.add("test_reads", torsion::source::CounterSet::Kind::info);
   }
   const std::vector<torsion::source::ChannelInfo>& channels() const noexcept override { return channels_; }
   void start() override { t0_ = Clock::now(); }
   torsion::source::ReadStatus read(std::span<torsion_sample> out, std::size_t& count,
                                    std::chrono::milliseconds timeout) override {
     if (throw_after_reads_ > 0 && ++reads_ > throw_after_reads_) throw std::runtime_error("test_good: injected failure");
+    counters_.bump(reads_counter_);
     const std::uint64_t per_ch = channels_.size();
     std::uint64_t due = total_ > 0 ? total_ * per_ch : ~std::uint64_t{0};
     if (rate_hz_ > 0) {
@@ -84,6 +86,7 @@ class TestGood final : public torsion::source::Source {
   std::vector<torsion::source::ChannelInfo> channels_;
   torsion::source::CounterSet counters_;
   std::size_t gap_counter_ = 0;
+  std::size_t reads_counter_ = 0;
 };
 
 }  // namespace
