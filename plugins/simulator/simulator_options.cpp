@@ -1,9 +1,57 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "simulator/simulator_options.hpp"
 
+#include <net/if.h>
+
 #include <filesystem>
 
 namespace torsion::plugins::simulator {
+namespace {
+
+// The "can" object; `emit_ias` decides whether channel 1 exists.
+void parse_can_output(config::ObjectReader& r, bool emit_ias, CanOutputOptions& out) {
+  using config::Range;
+  out.enabled = true;
+  r.optional("interface", out.interface);
+  r.optional("log", out.log);
+  r.optional("deliver", out.deliver);
+  r.optional("batch_timeout_ms", out.batch_timeout_ms, Range::closed(0.1, 1000.0));
+  r.optional("busy_timeout_ms", out.busy_timeout_ms, Range::closed(0.0, 1000.0));
+  r.optional("queue_frames", out.queue_frames, Range::closed(16, 1 << 20));
+  if (out.interface.empty() && out.log.empty())
+    r.report_here("needs \"interface\" (a SocketCAN interface) or \"log\" (a candump -L file), or both");
+  if (out.interface.size() >= IFNAMSIZ)
+    r.report("interface", "interface names have at most " + std::to_string(IFNAMSIZ - 1) + " characters");
+  const std::string list = r.pointer_of("channels");
+  io::parse_can_mapping(r, out.mapping);  // reads "channels", calls r.finish()
+  for (std::size_t i = 0; i < out.mapping.channels.size(); ++i) {
+    const io::CanChannelMap& m = out.mapping.channels[i];
+    const std::string at = list + "/" + std::to_string(i);
+    if (m.channel > 1) {
+      r.problems().add(at + "/channel", "the simulator has channel 0 (encoder edges) and channel 1 (IAS, with emit_ias)");
+    } else if (m.channel == 0 && m.payload != io::CanPayload::ticks) {
+      r.problems().add(at + "/payload", "channel 0 carries encoder edges: payload must be \"ticks\"");
+    } else if (m.channel == 1 && m.payload == io::CanPayload::ticks) {
+      r.problems().add(at + "/payload", "channel 1 carries IAS: payload must be \"ias_f32\" or \"ias_i16\"");
+    } else if (m.channel == 1 && !emit_ias) {
+      r.problems().add(at + "/channel", "channel 1 (IAS) exists only with \"emit_ias\": true");
+    }
+  }
+}
+
+}  // namespace
+
+bool CanOutputOptions::any_fd() const noexcept {
+  for (const auto& m : mapping.channels)
+    if (m.fd) return true;
+  return false;
+}
+
+const io::CanChannelMap* CanOutputOptions::find(std::uint16_t channel) const noexcept {
+  for (const auto& m : mapping.channels)
+    if (m.channel == channel) return &m;
+  return nullptr;
+}
 
 void parse_simulator_options(config::ObjectReader& r, SimulatorOptions& out) {
   using config::Range;
@@ -21,8 +69,13 @@ void parse_simulator_options(config::ObjectReader& r, SimulatorOptions& out) {
   r.optional("emit_ias", out.emit_ias);
   config::ObjectReader enc = r.object("encoder");
   encoder::parse_encoder_config(enc, out.encoder);
+  if (!(enc.valid() && enc.has("edge_jitter_seed"))) out.encoder.edge_jitter_seed = out.seed;  // other seed, other noise
   r.optional("initial_counter", out.initial_counter);
   r.optional("buffer_samples", out.buffer_samples, Range::closed(1024, 1 << 26));
+  if (r.has("can")) {
+    config::ObjectReader can = r.object("can");
+    parse_can_output(can, out.emit_ias, out.can);
+  }
   r.finish();
 }
 

@@ -18,19 +18,52 @@
 //     "emit_ias": false,          // also deliver the model's IAS on channel 1 (output rate x k)
 //     "encoder": { ... },         // encoder::EncoderConfig: lines_per_rev, counter_clock_hz, line errors
 //     "initial_counter": 0,       // counter value at the first sample (exercise wrap-around)
-//     "buffer_samples": 262144 }  // plugin-internal queue between the model thread and read()
+//     "buffer_samples": 262144,   // plugin-internal queue between the model thread and read()
+//     "can": { ... } }            // also send the stream as CAN frames (CanOutputOptions below)
+//
+// "can" (absent = no CAN output): the simulator's stream encoded in the torsion CAN wire format
+// (docs/can-wire-format.md) and sent on a SocketCAN interface and/or written as a candump -L log:
+//
+//   { "interface": "vcan0",       // SocketCAN interface to send on ("" = none)
+//     "log": "",                  // candump -L log file to write as well/instead ("" = none);
+//                                 //   at least one of interface and log
+//     "channels": [ { "id": "0x120", "channel": 0, "payload": "ticks", "fd": true } ],
+//                                 // io::CanMapping: channel 0 (edges) needs payload "ticks",
+//                                 //   channel 1 (IAS, needs emit_ias) "ias_f32" or "ias_i16"
+//     "deliver": true,            // true: samples also go to the host (read()) as without "can", so a
+//                                 //   daemon can analyse the direct and the CAN-received channel side
+//                                 //   by side; false: CAN only — read() delivers nothing (the
+//                                 //   channels are still declared: they describe what the CAN ids
+//                                 //   carry), and the daemon shows the source as stalled
+//     "batch_timeout_ms": 5,      // a partial frame is sent rather than held longer than this
+//     "busy_timeout_ms": 20,      // a frame waits this long for a full transmit queue, then is dropped
+//     "queue_frames": 8192 }      // frames between the model thread and the sender thread
 
 #include <cstdint>
 #include <string>
 
 #include "config/json_reader.hpp"
 #include "encoder/encoder_config.hpp"
+#include "io/can_codec.hpp"
 #include "model/gearbox_config.hpp"
 
 namespace torsion::plugins::simulator {
 
 enum class FaultChoice { config, none, inner, outer, ball, slip };
 enum class Mode { realtime, free_running };
+
+struct CanOutputOptions {
+  bool enabled = false;  // the "can" object is present
+  std::string interface;
+  std::string log;
+  io::CanMapping mapping;
+  bool deliver = true;
+  double batch_timeout_ms = 5.0;
+  double busy_timeout_ms = 20.0;
+  std::size_t queue_frames = 8192;
+  [[nodiscard]] bool any_fd() const noexcept;
+  [[nodiscard]] const io::CanChannelMap* find(std::uint16_t channel) const noexcept;
+};
 
 struct SimulatorOptions {
   std::string gearbox;
@@ -41,9 +74,16 @@ struct SimulatorOptions {
   double speed_factor = 1.0;
   double loop_s = 0.0;
   bool emit_ias = false;
-  encoder::EncoderConfig encoder;
+  // The paper's encoder and card, with a real encoder's edge jitter (the model's IAS is exact; a
+  // measured one never is: docs/model.md, "Measurement noise"). "edge_jitter_s": 0 makes it ideal.
+  encoder::EncoderConfig encoder = [] {
+    encoder::EncoderConfig e;
+    e.edge_jitter_s = encoder::kTypicalEdgeJitterS;
+    return e;
+  }();
   std::uint32_t initial_counter = 0;
   std::size_t buffer_samples = 262144;
+  CanOutputOptions can;
 };
 
 // Reads every key with defaults, reports problems through `r`, calls r.finish().

@@ -8,6 +8,9 @@
 // SPSC queue; read() (the host's acquisition thread) drains it. Realtime mode paces the generator
 // to the wall clock (sample time / speed_factor) and drops — counted as "queue_overrun" — when the
 // host does not keep up; free-running mode blocks the generator instead and never drops.
+//
+// With a "can" option the same stream also goes out as CAN frames (can_output.hpp, its own sender
+// thread); with "deliver": false it goes out only there and read() delivers nothing.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -16,6 +19,7 @@
 #include <vector>
 
 #include "encoder/virtual_encoder.hpp"
+#include "simulator/can_output.hpp"
 #include "io/spsc_ring.hpp"
 #include "model/gearbox_simulator.hpp"
 #include "simulator/simulator_options.hpp"
@@ -49,6 +53,7 @@ class SimulatorSource final : public source::Source {
       r.report("planet", "the gearbox has " + std::to_string(g.planets) + " planets");
       return;
     }
+    deliver_ = !opt_.can.enabled || opt_.can.deliver;
     sim_ = std::make_unique<model::GearboxSimulator>(g, opt_.seed);
     encoder_ = std::make_unique<encoder::VirtualEncoder>(opt_.encoder, opt_.initial_counter);
     queue_ = std::make_unique<io::SpscRing<torsion_sample>>(round_up_pow2(opt_.buffer_samples), io::OverrunPolicy::drop_newest);
@@ -77,10 +82,12 @@ class SimulatorSource final : public source::Source {
     late_ = counters_.add("realtime_late", CounterSet::Kind::info);
     generated_ = counters_.add("samples_generated", CounterSet::Kind::info);
     discarded_ = counters_.add("discarded_at_stop", CounterSet::Kind::info);
+    if (opt_.can.enabled) can_ = std::make_unique<CanOutput>(opt_.can, counters_, host_, opt_.mode == Mode::free_running);
     if (opt_.loop_s > 0) precompute_loop();
     host_.log(TORSION_LOG_INFO, "simulator: fault " + std::string(fault_name()) + ", carrier " +
                                     std::to_string(carrier_hz * k) + " Hz, " + std::to_string(edges.nominal_rate_hz) +
-                                    " edges/s, " + (opt_.mode == Mode::realtime ? "realtime" : "free running"));
+                                    " edges/s, " + (opt_.mode == Mode::realtime ? "realtime" : "free running") +
+                                    can_description());
   }
 
   ~SimulatorSource() override { stop(); }
@@ -89,6 +96,7 @@ class SimulatorSource final : public source::Source {
 
   void start() override {
     stop_.store(false);
+    if (can_) can_->start();
     thread_ = std::thread([this] { generate(); });
   }
 
@@ -105,6 +113,7 @@ class SimulatorSource final : public source::Source {
   void stop() override {
     stop_.store(true);
     if (thread_.joinable()) thread_.join();
+    if (can_) can_->stop();  // after the model thread: sends its partial frames
     // What the host never read: counted, so generated = read + queue_overrun + discarded_at_stop.
     torsion_sample sink{};
     std::uint64_t n = 0;
@@ -118,6 +127,12 @@ class SimulatorSource final : public source::Source {
   const char* fault_name() const noexcept {
     static constexpr const char* kNames[] = {"config", "none", "inner", "outer", "ball", "slip"};
     return kNames[static_cast<int>(opt_.fault)];
+  }
+
+  std::string can_description() const {
+    if (!opt_.can.enabled) return "";
+    std::string d = ", CAN output on " + (opt_.can.interface.empty() ? "log " + opt_.can.log : opt_.can.interface);
+    return d + (opt_.can.deliver ? " (samples also delivered)" : " only (no samples delivered to the host: status reads stalled)");
   }
 
   void precompute_loop() {
@@ -148,6 +163,7 @@ class SimulatorSource final : public source::Source {
 
   // Blocks (free-running) or drops (realtime) when the queue is full.
   void emit(const torsion_sample& s) noexcept {
+    if (!deliver_) return;
     if (opt_.mode == Mode::free_running) {
       while (queue_->size_approx() >= queue_->capacity() && !stop_.load(std::memory_order_relaxed))
         std::this_thread::sleep_for(std::chrono::microseconds(200));
@@ -156,18 +172,30 @@ class SimulatorSource final : public source::Source {
     if (queue_->push(s) == io::PushResult::dropped) counters_.bump(overrun_);
   }
 
+  // Model samples per step of the generator. Realtime mode hands samples over when their time has
+  // come, one chunk at a time, so the chunk is what a window's last sample waits before the host
+  // sees it: about 1 ms of stream (a counter card's DMA block), not the 12.8 ms of 256 samples.
+  // Free-running mode has no clock to follow and takes the larger chunk.
+  std::size_t chunk_samples() const noexcept {
+    constexpr std::size_t kMaxChunk = 256;
+    if (opt_.mode == Mode::free_running) return kMaxChunk;
+    const double per_ms = sim_->sample_rate_hz() * opt_.speed_factor * 1e-3;
+    return std::clamp<std::size_t>(static_cast<std::size_t>(std::llround(per_ms)), 8, kMaxChunk);
+  }
+
   void generate() noexcept {
-    constexpr std::size_t kChunk = 256;
-    std::vector<model::CarrierSample> chunk(kChunk);  // before the loop: no allocation inside it
+    std::vector<model::CarrierSample> chunk(chunk_samples());  // before the loop: no allocation inside it
+    const std::size_t chunk_len = chunk.size();
     const double k = opt_.speed_factor;
     const auto wall0 = Clock::now();
     const std::int64_t mono0 = std::chrono::duration_cast<std::chrono::nanoseconds>(wall0.time_since_epoch()).count();
     std::uint64_t ias_seq = 0;
     std::uint64_t nonfinite_seen = 0;
     double t_first = -1.0;
+    const double chunk_period_s = static_cast<double>(chunk_len) / (sim_->sample_rate_hz() * k);
     while (!stop_.load(std::memory_order_relaxed)) {
       next_chunk(chunk);
-      counters_.bump(model_samples_, kChunk);
+      counters_.bump(model_samples_, chunk_len);
       if (t_first < 0) t_first = chunk.front().t_s;
       const double chunk_end_s = (chunk.back().t_s - t_first) / k;  // wall seconds since start
       if (opt_.mode == Mode::realtime) {
@@ -184,10 +212,15 @@ class SimulatorSource final : public source::Source {
           const std::int64_t edge_ns = static_cast<std::int64_t>(std::llround(e.t_s * 1e9));
           const auto edge_stamp = static_cast<std::uint64_t>(opt_.mode == Mode::realtime ? mono0 + edge_ns : edge_ns);
           emit(torsion_sample{edge_stamp, e.edge_index, static_cast<double>(e.latch), 0U, TORSION_SAMPLE_SYNTHETIC});
+          if (can_) can_->push_edge(e.edge_index, e.ticks, e.latch, e.first_edge, e.t_s, stop_);
         });
-        if (opt_.emit_ias)
-          emit(torsion_sample{stamp, ias_seq++, c.speed_rad_s * k, 1U, TORSION_SAMPLE_SYNTHETIC});
+        if (opt_.emit_ias) {
+          emit(torsion_sample{stamp, ias_seq, c.speed_rad_s * k, 1U, TORSION_SAMPLE_SYNTHETIC});
+          if (can_) can_->push_ias(ias_seq, c.speed_rad_s * k, t, stop_);
+          ++ias_seq;
+        }
       }
+      if (can_) can_->end_chunk((chunk.back().t_s - t_first) / k, chunk_period_s, stop_);
       const std::uint64_t nf = sim_->stats().nonfinite_events;
       if (nf != nonfinite_seen) {
         counters_.bump(nonfinite_, nf - nonfinite_seen);
@@ -201,6 +234,7 @@ class SimulatorSource final : public source::Source {
   std::unique_ptr<model::GearboxSimulator> sim_;
   std::unique_ptr<encoder::VirtualEncoder> encoder_;
   std::unique_ptr<io::SpscRing<torsion_sample>> queue_;
+  bool deliver_ = true;
   std::vector<source::ChannelInfo> channels_;
   std::vector<model::CarrierSample> loop_;
   std::size_t loop_pos_ = 0;
@@ -208,6 +242,7 @@ class SimulatorSource final : public source::Source {
   double loop_angle_step_ = 0.0;
   double loop_time_step_ = 0.0;
   CounterSet counters_;
+  std::unique_ptr<CanOutput> can_;  // after counters_: it bumps them until destroyed
   std::size_t overrun_ = 0, model_samples_ = 0, nonfinite_ = 0, late_ = 0, generated_ = 0, discarded_ = 0;
   std::thread thread_;
   std::atomic<bool> stop_{false};

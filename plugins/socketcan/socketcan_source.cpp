@@ -121,12 +121,16 @@ void SocketCanSource::fill_stats(torsion_source_stats& out) const noexcept {
   const io::CanDecodeStats& d = decoder_->stats();
   const SocketCanCounters& c = reader_->counters();
   std::uint32_t n = 0;
+  const bool host_reads_kinds = out.struct_size >= sizeof(torsion_source_stats);
+  torsion_counter_kind kind = TORSION_COUNTER_LOSS;
   const auto put = [&](const char* name, std::uint64_t v) {
-    if (n < TORSION_SOURCE_MAX_COUNTERS) out.counters[n++] = {name, v};
+    if (n >= TORSION_SOURCE_MAX_COUNTERS) return;
+    if (host_reads_kinds) out.counter_kinds[n] = static_cast<std::uint8_t>(kind);
+    out.counters[n++] = {name, v};
   };
-  // loss (samples)
+  kind = TORSION_COUNTER_LOSS;  // samples
   put("sequence_gap", d.lost_samples + truncated_samples_);
-  // errors (frames / events)
+  kind = TORSION_COUNTER_ERROR;  // frames / events
   put("unknown_id", d.count(io::CanReject::unknown_id));
   put("not_data", d.count(io::CanReject::not_data));
   put("bad_length", d.count(io::CanReject::bad_length));
@@ -137,7 +141,7 @@ void SocketCanSource::fill_stats(torsion_source_stats& out) const noexcept {
   put("error_frame", c.error_frames.load(std::memory_order_relaxed));
   put("link_down", c.link_down.load(std::memory_order_relaxed));
   put("socket_error", c.read_errors.load(std::memory_order_relaxed) + c.malformed.load(std::memory_order_relaxed));
-  // information
+  kind = TORSION_COUNTER_INFO;
   put("frames", c.frames.load(std::memory_order_relaxed));
   put("bus_off", c.bus_off.load(std::memory_order_relaxed));
   put("error_passive", c.error_passive.load(std::memory_order_relaxed));

@@ -50,3 +50,13 @@ if(TARGET torsion-source-simulator)
     TIMEOUT 900)
   add_dependencies(test_pipeline_e2e torsion-source-simulator)
 endif()
+
+if(TARGET torsion-source-simulator)
+  # The simulator's CAN output: options, the opening error on this host, frames via a candump log.
+  torsion_add_gtest(test_simulator_can
+    SOURCES test_simulator_can.cpp
+    LIBS torsiond_pipeline torsion_socketcan torsion_io
+    LABELS plugins
+    TIMEOUT 300)
+  add_dependencies(test_simulator_can torsion-source-simulator)
+endif()

@@ -121,8 +121,11 @@ TEST(SourceAbi, LifecycleAndFiniteStream) {
   torsion_source_stats st{};
   ASSERT_EQ(s.stats(st), TORSION_SOURCE_OK);
   EXPECT_EQ(st.samples_out, 2000U);
-  ASSERT_EQ(st.counter_count, 1U);
+  ASSERT_EQ(st.counter_count, 2U);
   EXPECT_STREQ(st.counters[0].name, "test_gap");
+  EXPECT_STREQ(st.counters[1].name, "test_reads");
+  EXPECT_EQ(st.counter_kinds[0], TORSION_COUNTER_LOSS);
+  EXPECT_EQ(st.counter_kinds[1], TORSION_COUNTER_INFO);
 
   EXPECT_EQ(s.stop(), TORSION_SOURCE_OK);
   EXPECT_EQ(s.stop(), TORSION_SOURCE_E_STATE);

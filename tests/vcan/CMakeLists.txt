@@ -32,10 +32,11 @@ if(TARGET torsiond_pipeline AND TARGET torsion-source-socketcan)
   list(APPEND vcan_guest_runs --run "$<TARGET_FILE:vcan_socketcan_plugin_test> --gtest_brief=1")
 
   if(TARGET torsion-canplay)
-    # torsion-canplay as a process; its own sources give the test the log parser and the oracle.
+    # torsion-canplay as a process; its stream sources give the test the oracle, torsion_socketcan
+    # (frame_sink.hpp) the candump log parser.
     set(canplay_dir ${PROJECT_SOURCE_DIR}/tools/torsion-canplay)
     torsion_add_gtest(vcan_canplay_test
-      SOURCES canplay_test.cpp ${canplay_dir}/frame_sink.cpp ${canplay_dir}/stream_sources.cpp
+      SOURCES canplay_test.cpp ${canplay_dir}/stream_sources.cpp
       LIBS torsiond_pipeline torsion_socketcan torsion_model torsion_encoder torsion_io torsion_vcan_env
            nlohmann_json::nlohmann_json
       LABELS vcan)
@@ -60,10 +61,35 @@ if(TARGET torsiond_pipeline AND TARGET torsion-source-socketcan)
         --bin "$<TARGET_FILE:torsion-source-socketcan>" --bin "$<TARGET_FILE:torsion-canplay>"
         --file "${TORSION_VCAN_E2E_RECORDING}"
         --run "$<TARGET_FILE:vcan_socketcan_e2e_test> --gtest_brief=1")
+
+      # The simulator plugin as the sender ("can" option) → vcan0 → the socketcan source, beside the
+      # simulator's direct channel; same guest boot as the canplay e2e test (a boot costs 6-15 s).
+      if(TARGET torsion-source-simulator)
+        torsion_add_gtest(vcan_simulator_can_e2e_test
+          SOURCES simulator_can_e2e_test.cpp
+          LIBS torsiond_pipeline torsion_vcan_env nlohmann_json::nlohmann_json
+          LABELS vcan)
+        add_dependencies(vcan_simulator_can_e2e_test torsion-source-simulator torsion-source-socketcan)
+        list(APPEND vcan_e2e_args
+          --bin "$<TARGET_FILE:torsion-source-simulator>"
+          --file "${PROJECT_SOURCE_DIR}/configs/paper-gearbox.json"
+          --run "$<TARGET_FILE:vcan_simulator_can_e2e_test> --gtest_brief=1")
+        if(TARGET test_simulator_can)
+          # Its opening-error test on a kernel with CAN (no such interface, rather than no PF_CAN).
+          list(APPEND vcan_e2e_args --run "$<TARGET_FILE:test_simulator_can> --gtest_brief=1 --gtest_filter=*Opening*")
+        endif()
+      endif()
     endif()
   endif()
 endif()
 
+if(TARGET torsiond)
+  # The example config of the CAN path (simulator → vcan0 → socketcan), document only: its plugins
+  # need a kernel with CAN (the guest e2e test runs the same source options through the pipeline).
+  add_test(NAME vcan.config.simulator_can
+    COMMAND torsiond --check-config ${PROJECT_SOURCE_DIR}/configs/simulator-can.json --skip-plugins)
+  set_tests_properties(vcan.config.simulator_can PROPERTIES TIMEOUT 30 LABELS vcan)
+endif()
 
 if(TORSION_VCAN_QEMU)
   # The Debian kernel with CAN, fetched with apt-get download once per build tree (at build
@@ -96,8 +122,8 @@ if(TORSION_VCAN_QEMU)
               --kernel-dir ${TORSION_VCAN_KERNEL_DIR}
               --work-dir ${CMAKE_CURRENT_BINARY_DIR}/guest-e2e
               --probe $<TARGET_FILE:torsion_vcan_probe>
-              --timeout 200
+              --timeout 330
               ${vcan_e2e_args})
-    set_tests_properties(vcan.qemu.e2e PROPERTIES FIXTURES_REQUIRED vcan_e2e_recording TIMEOUT 240 LABELS "vcan;qemu")
+    set_tests_properties(vcan.qemu.e2e PROPERTIES FIXTURES_REQUIRED vcan_e2e_recording TIMEOUT 370 LABELS "vcan;qemu")
   endif()
 endif()

@@ -20,7 +20,7 @@
 #include "daemon/pipeline/plugin_loader.hpp"
 #include "encoder/ias_from_ticks.hpp"
 #include "encoder/virtual_encoder.hpp"
-#include "frame_sink.hpp"
+#include "socketcan/frame_sink.hpp"
 #include "io/can_codec.hpp"
 #include "io/counter_record.hpp"
 #include "model/gearbox_simulator.hpp"
@@ -58,7 +58,7 @@ std::vector<io::CanFrame> read_log(const std::string& path) {
   std::string line;
   while (std::getline(in, line)) {
     io::CanFrame f;
-    EXPECT_TRUE(torsion::canplay::parse_candump_line(line, f)) << line;
+    EXPECT_TRUE(torsion::plugins::socketcan::parse_candump_line(line, f)) << line;
     frames.push_back(f);
   }
   return frames;
@@ -91,7 +91,10 @@ std::vector<std::uint32_t> oracle_ticks(const std::string& fault, std::uint64_t 
                                         double* static_speed_rad_s = nullptr) {
   torsion::model::GearboxSimulator sim(torsion::model::GearboxConfig{}, torsion::canplay::fault_from_name(fault), seed);
   if (static_speed_rad_s != nullptr) *static_speed_rad_s = sim.stats().static_speed_rad_s;
-  torsion::encoder::VirtualEncoder venc(torsion::encoder::EncoderConfig{});
+  torsion::encoder::EncoderConfig enc;  // as torsion-canplay configures it by default
+  enc.edge_jitter_s = torsion::encoder::kTypicalEdgeJitterS;
+  enc.edge_jitter_seed = seed;
+  torsion::encoder::VirtualEncoder venc(enc);
   std::vector<torsion::model::CarrierSample> s(1000);
   std::vector<std::uint32_t> ticks;
   for (bool done = false; !done;) {
@@ -114,22 +117,22 @@ TEST(CanplayLog, CandumpLinesRoundTrip) {
   f.data[0] = 0x01;
   f.data[1] = 0xAB;
   f.data[2] = 0xFF;
-  EXPECT_EQ(torsion::canplay::candump_line(f, "vcan0", 1'500'000'000), "(1.500000) vcan0 120#01ABFF");
+  EXPECT_EQ(torsion::plugins::socketcan::candump_line(f, "vcan0", 1'500'000'000), "(1.500000) vcan0 120#01ABFF");
   f.flags = io::kCanExtended | io::kCanFd | io::kCanBrs;
   f.id = 0x18FF0001;
   f.len = 12;
-  const std::string line = torsion::canplay::candump_line(f, "can1", 0);
+  const std::string line = torsion::plugins::socketcan::candump_line(f, "can1", 0);
   EXPECT_EQ(line, "(0.000000) can1 18FF0001##101ABFF000000000000000000");
   io::CanFrame back;
-  ASSERT_TRUE(torsion::canplay::parse_candump_line(line, back));
+  ASSERT_TRUE(torsion::plugins::socketcan::parse_candump_line(line, back));
   EXPECT_EQ(back.id, f.id);
   EXPECT_EQ(back.flags, f.flags);
   EXPECT_EQ(back.len, 12U);
   EXPECT_EQ(back.data[1], 0xABU);
-  EXPECT_FALSE(torsion::canplay::parse_candump_line("(0.0) can0 120#0", back));      // odd digits
-  EXPECT_FALSE(torsion::canplay::parse_candump_line("(0.0) can0 120#001122334455667788", back));  // 9 bytes
-  EXPECT_FALSE(torsion::canplay::parse_candump_line("(0.0) can0 120##1001122334455667788", back));  // FD len 9
-  EXPECT_FALSE(torsion::canplay::parse_candump_line("garbage", back));
+  EXPECT_FALSE(torsion::plugins::socketcan::parse_candump_line("(0.0) can0 120#0", back));      // odd digits
+  EXPECT_FALSE(torsion::plugins::socketcan::parse_candump_line("(0.0) can0 120#001122334455667788", back));  // 9 bytes
+  EXPECT_FALSE(torsion::plugins::socketcan::parse_candump_line("(0.0) can0 120##1001122334455667788", back));  // FD len 9
+  EXPECT_FALSE(torsion::plugins::socketcan::parse_candump_line("garbage", back));
 }
 
 TEST(CanplayLog, SimulatedClassicStreamIsTheVirtualEncodersTicks) {

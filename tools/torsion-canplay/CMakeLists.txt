@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
-add_executable(torsion-canplay main.cpp stream_sources.cpp frame_sink.cpp)
+add_executable(torsion-canplay main.cpp stream_sources.cpp)
 target_include_directories(torsion-canplay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(torsion-canplay PRIVATE
   torsion_socketcan torsion_io torsion_encoder torsion_model torsion_config

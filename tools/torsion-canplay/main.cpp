@@ -17,7 +17,7 @@
 #include <string>
 #include <thread>
 
-#include "frame_sink.hpp"
+#include "socketcan/frame_sink.hpp"
 #include "io/can_codec.hpp"
 #include "io/counter_record.hpp"
 #include "model/gearbox_config.hpp"
@@ -26,7 +26,7 @@
 namespace {
 
 using torsion::canplay::Edge;
-using torsion::canplay::FrameSink;
+using torsion::plugins::socketcan::FrameSink;
 using torsion::canplay::IasPoint;
 namespace io = torsion::io;
 
@@ -52,6 +52,7 @@ struct Options {
   std::uint64_t seed = 1;
   std::uint32_t lines_per_rev = 5000;
   double counter_clock_hz = 80e6;
+  double edge_jitter_ns = torsion::encoder::kTypicalEdgeJitterS * 1e9;
   double seconds = 0.0;           // stream time to play, 0 = unlimited (until the file ends / --count)
   std::uint64_t count = 0;        // frames to send, 0 = unlimited
   std::string rate = "realtime";  // realtime | max | <factor>
@@ -238,6 +239,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1U, 1U << 20))->capture_default_str();
   app.add_option("--counter-clock-hz", o.counter_clock_hz, "counter clock f_counter (simulation)")
       ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--edge-jitter-ns", o.edge_jitter_ns, "rms edge-timing noise of the encoder (simulation; 0: ideal)")
+      ->check(CLI::Range(0.0, 1e6))->capture_default_str();
   app.add_option("--seconds", o.seconds, "stream seconds to play (0 = unlimited)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--count", o.count, "frames to send (0 = unlimited)")->capture_default_str();
@@ -264,15 +267,15 @@ int main(int argc, char** argv) {
     std::unique_ptr<FrameSink> sink;
     const std::string if_name = o.interface.empty() ? "can0" : o.interface;
     if (!o.record_path.empty()) {
-      sink = torsion::canplay::make_log_sink(log_file, if_name);  // unused: nothing is framed
+      sink = torsion::plugins::socketcan::make_log_sink(log_file, if_name);  // unused: nothing is framed
     } else if (!o.log_path.empty()) {
       if (o.log_path != "-") {
         log_file.open(o.log_path);
         if (!log_file) throw std::runtime_error("cannot write " + o.log_path);
       }
-      sink = torsion::canplay::make_log_sink(o.log_path == "-" ? std::cout : log_file, if_name);
+      sink = torsion::plugins::socketcan::make_log_sink(o.log_path == "-" ? std::cout : log_file, if_name);
     } else {
-      sink = torsion::canplay::make_can_sink(o.interface, o.fd);
+      sink = torsion::plugins::socketcan::make_can_sink(o.interface, o.fd);
     }
     Player player(o, *sink, rate);
     const auto wall0 = std::chrono::steady_clock::now();
@@ -285,6 +288,8 @@ int main(int argc, char** argv) {
       torsion::encoder::EncoderConfig enc;
       enc.lines_per_rev = o.lines_per_rev;
       enc.counter_clock_hz = o.counter_clock_hz;
+      enc.edge_jitter_s = o.edge_jitter_ns * 1e-9;
+      enc.edge_jitter_seed = o.seed;
       torsion::canplay::SimulatedStream stream(gearbox, torsion::canplay::fault_from_name(o.fault), o.seed, enc);
       if (!o.record_path.empty()) {
         Recorder rec(o.record_path, o);

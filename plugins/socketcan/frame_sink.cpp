@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "frame_sink.hpp"
+#include "socketcan/frame_sink.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -8,24 +8,26 @@
 #include "socketcan/frame_convert.hpp"
 #include "socketcan/socket_can_writer.hpp"
 
-namespace torsion::canplay {
+namespace torsion::plugins::socketcan {
 namespace {
 
 class CanSink final : public FrameSink {
  public:
-  CanSink(const std::string& interface, bool fd) : writer_(interface, fd) {}
+  CanSink(const std::string& interface, bool fd, std::chrono::milliseconds busy_timeout)
+      : writer_(interface, fd), busy_timeout_(busy_timeout) {}
   bool send(const io::CanFrame& frame) override {
     canfd_frame k{};
     bool is_fd = false;
-    if (!plugins::socketcan::to_kernel(frame, k, is_fd)) {
+    if (!to_kernel(frame, k, is_fd)) {
       throw std::logic_error("encoder produced a frame the kernel refuses (len " + std::to_string(frame.len) + ")");
     }
-    return writer_.write(k, is_fd);
+    return writer_.write(k, is_fd, busy_timeout_);
   }
   [[nodiscard]] std::uint64_t busy_waits() const noexcept override { return writer_.busy_waits(); }
 
  private:
-  plugins::socketcan::SocketCanWriter writer_;
+  SocketCanWriter writer_;
+  std::chrono::milliseconds busy_timeout_;
 };
 
 class LogSink final : public FrameSink {
@@ -44,8 +46,8 @@ class LogSink final : public FrameSink {
 
 }  // namespace
 
-std::unique_ptr<FrameSink> make_can_sink(const std::string& interface, bool fd) {
-  return std::make_unique<CanSink>(interface, fd);
+std::unique_ptr<FrameSink> make_can_sink(const std::string& interface, bool fd, std::chrono::milliseconds busy_timeout) {
+  return std::make_unique<CanSink>(interface, fd, busy_timeout);
 }
 
 std::unique_ptr<FrameSink> make_log_sink(std::ostream& out, const std::string& interface) {
@@ -126,4 +128,4 @@ bool parse_candump_line(std::string_view line, io::CanFrame& out) {
   return (out.flags & io::kCanFd) == 0 || io::can_fd_length_valid(out.len);
 }
 
-}  // namespace torsion::canplay
+}  // namespace torsion::plugins::socketcan
