@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <map>
 #include <numbers>
+#include <random>
 #include <vector>
 
 #include "diag/chain.hpp"
@@ -76,7 +77,8 @@ MachineConfig gearbox_machine(const model::GearboxSimulator& sim) {
   return m;
 }
 
-Outcome simulate_and_analyze(Case c, std::uint64_t seed, double seconds = kSeconds) {
+// noise_rad_s: white measurement noise added to the model's IAS (0: the exact IAS).
+Outcome simulate_and_analyze(Case c, std::uint64_t seed, double seconds = kSeconds, double noise_rad_s = 0.0) {
   model::GearboxConfig cfg;  // the paper's gearbox (configs/paper-gearbox.json defaults)
   model::GearboxSimulator sim(cfg, faults(c), seed);
   const double fs = sim.sample_rate_hz();
@@ -84,8 +86,10 @@ Outcome simulate_and_analyze(Case c, std::uint64_t seed, double seconds = kSecon
   sim.produce(s);
   std::vector<float> x(s.size());
   double mean_speed = 0;
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0.0, 1.0);
   for (std::size_t i = 0; i < s.size(); ++i) {
-    x[i] = static_cast<float>(s[i].speed_rad_s);
+    x[i] = static_cast<float>(s[i].speed_rad_s + (noise_rad_s > 0 ? noise_rad_s * noise(rng) : 0.0));
     mean_speed += s[i].speed_rad_s;
   }
   mean_speed /= static_cast<double>(s.size());
@@ -118,6 +122,25 @@ TEST_P(GearboxCases, Table1KurtosisOrdering) {
   if (c == Case::slip) {
     EXPECT_LT(r.kurtosis_lp, 4.5);  // Table 1: 2.97 after LP
     EXPECT_EQ(r.diagnosis.state, DiagnosisState::healthy);
+  }
+}
+
+// The whole of Table 1 - healthy included - needs a floor under the model's exact lines: with a
+// whisper of measurement noise (1e-4 rad/s rms, a fiftieth of the encoder's) the slip-free healthy
+// case stays near Gaussian after LP and MED (the paper: 2.05 / 2.02 / 3.20) while every defect keeps
+// raw < after LP <= after MED.
+TEST_P(GearboxCases, Table1WithAWhisperOfMeasurementNoise) {
+  const auto [c, seed] = GetParam();
+  const WindowResult r = simulate_and_analyze(c, seed, kSeconds, 1e-4).r;
+  std::printf("  %-8s seed %llu, 1e-4 rad/s noise: kurtosis raw %.2f LP %.2f MED %.2f\n", name(c),
+              static_cast<unsigned long long>(seed), r.kurtosis_raw, r.kurtosis_lp, r.kurtosis_med);
+  if (c == Case::healthy || c == Case::slip) {
+    EXPECT_NEAR(r.kurtosis_lp, 3.0, 0.5);
+    EXPECT_LT(r.kurtosis_med, 4.5);
+  } else {
+    EXPECT_LT(r.kurtosis_raw, r.kurtosis_lp);
+    EXPECT_LE(r.kurtosis_lp, r.kurtosis_med * 1.0001);
+    EXPECT_GT(r.kurtosis_lp, 10.0);
   }
 }
 
