@@ -102,6 +102,18 @@ Outcome simulate_and_analyze(Case c, std::uint64_t seed, double seconds = kSecon
 
 }  // namespace
 
+namespace {
+
+const auto kFiveCasesThreeSeeds =
+    ::testing::Combine(::testing::Values(Case::healthy, Case::slip, Case::inner, Case::outer, Case::ball),
+                       ::testing::Values(1u, 2u, 3u));
+
+std::string case_name(const ::testing::TestParamInfo<std::tuple<Case, std::uint64_t>>& tp) {
+  return std::string(name(std::get<0>(tp.param))) + "_seed" + std::to_string(std::get<1>(tp.param));
+}
+
+}  // namespace
+
 class GearboxCases : public ::testing::TestWithParam<std::tuple<Case, std::uint64_t>> {};
 
 // Table 1's shape holds: faults raise kurtosis after LP and MED raises it further; slippage alone
@@ -144,24 +156,23 @@ TEST_P(GearboxCases, Table1WithAWhisperOfMeasurementNoise) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(FiveCases, GearboxCases,
-                         ::testing::Combine(::testing::Values(Case::healthy, Case::slip, Case::inner, Case::outer,
-                                                              Case::ball),
-                                            ::testing::Values(1u, 2u, 3u)),
-                         [](const auto& tp) {
-                           return std::string(name(std::get<0>(tp.param))) + "_seed" +
-                                  std::to_string(std::get<1>(tp.param));
-                         });
+INSTANTIATE_TEST_SUITE_P(FiveCases, GearboxCases, kFiveCasesThreeSeeds, case_name);
 
 namespace {
 
-// One 4 s diagnosis window per (case, seed), shared by the offline and the monitor tests.
-const WindowResult& diagnosis_window(Case c, std::uint64_t seed) {
-  static std::map<std::pair<int, std::uint64_t>, WindowResult> cache;
+// Each (case, seed) is simulated and analysed once per kind of window and shared by the tests.
+template <class Make>
+const WindowResult& cached(Case c, std::uint64_t seed, Make make) {
+  static std::map<std::pair<int, std::uint64_t>, WindowResult> cache;  // one per Make
   const auto key = std::make_pair(static_cast<int>(c), seed);
   auto it = cache.find(key);
-  if (it == cache.end()) it = cache.emplace(key, simulate_and_analyze(c, seed, kDiagnosisSeconds).r).first;
+  if (it == cache.end()) it = cache.emplace(key, make()).first;
   return it->second;
+}
+
+// One 4 s diagnosis window per (case, seed), shared by the offline and the monitor tests.
+const WindowResult& diagnosis_window(Case c, std::uint64_t seed) {
+  return cached(c, seed, [&] { return simulate_and_analyze(c, seed, kDiagnosisSeconds).r; });
 }
 
 // A monitor taught in on a healthy bearing with slippage (seeds 101..104: not the test seeds).
@@ -213,10 +224,7 @@ TEST_P(GearboxDiagnosis, AgainstHealthyBaseline) {
 INSTANTIATE_TEST_SUITE_P(FourCases, GearboxDiagnosis,
                          ::testing::Combine(::testing::Values(Case::slip, Case::inner, Case::outer, Case::ball),
                                             ::testing::Values(1u, 2u, 3u)),
-                         [](const auto& tp) {
-                           return std::string(name(std::get<0>(tp.param))) + "_seed" +
-                                  std::to_string(std::get<1>(tp.param));
-                         });
+                         case_name);
 
 // The paper's slip-free healthy case on the model's exact IAS is not a test: its squared envelope is a
 // handful of deterministic lines (gear mesh and the varying-compliance comb at n BPFI^c) 29-43 dB
@@ -264,11 +272,7 @@ WindowResult through_encoder(Case c, std::uint64_t seed) {
 }
 
 const WindowResult& encoder_window(Case c, std::uint64_t seed) {
-  static std::map<std::pair<int, std::uint64_t>, WindowResult> cache;
-  const auto key = std::make_pair(static_cast<int>(c), seed);
-  auto it = cache.find(key);
-  if (it == cache.end()) it = cache.emplace(key, through_encoder(c, seed)).first;
-  return it->second;
+  return cached(c, seed, [&] { return through_encoder(c, seed); });
 }
 
 }  // namespace
@@ -308,11 +312,4 @@ TEST_P(GearboxThroughEncoder, AgainstHealthyBaseline) {
   EXPECT_EQ(m.last_vote(), expected(c));
 }
 
-INSTANTIATE_TEST_SUITE_P(FiveCases, GearboxThroughEncoder,
-                         ::testing::Combine(::testing::Values(Case::healthy, Case::slip, Case::inner, Case::outer,
-                                                              Case::ball),
-                                            ::testing::Values(1u, 2u, 3u)),
-                         [](const auto& tp) {
-                           return std::string(name(std::get<0>(tp.param))) + "_seed" +
-                                  std::to_string(std::get<1>(tp.param));
-                         });
+INSTANTIATE_TEST_SUITE_P(FiveCases, GearboxThroughEncoder, kFiveCasesThreeSeeds, case_name);
