@@ -22,6 +22,7 @@
 #include <thread>
 
 #include "daemon/pipeline/pipeline.hpp"
+#include "tests/support/paper_channel.hpp"
 
 using namespace torsion::daemon::pipeline;
 
@@ -53,22 +54,8 @@ PipelineConfig make_config(double speed_factor) {
   s.options = {{"mode", "realtime"}, {"fault", "inner"}, {"seed", 7}, {"speed_factor", speed_factor},
                {"loop_s", 4.0}, {"buffer_samples", 1 << 20}};
   cfg.sources.push_back(s);
-  ChannelSpec c;
-  c.name = "carrier";
-  c.input = ChannelInput::encoder_ticks;
-  c.ring.capacity = 1 << 20;
+  ChannelSpec c = torsion::test::paper_carrier_channel("carrier", 0, 4.377 * speed_factor);
   c.ring.overrun = torsion::io::OverrunPolicy::drop_oldest;
-  c.window.length = 65536;
-  c.window.hop = 32768;
-  c.machine.rotating_race = torsion::diag::RotatingRace::outer;
-  c.machine.bearing.rolling_elements = 8;
-  c.machine.bearing.element_diameter_m = 0.01;
-  c.machine.bearing.pitch_diameter_m = 0.07;
-  c.machine.has_gearbox = true;
-  c.machine.gearbox.teeth = {21, 39, 99};
-  c.machine.gearbox.planets = 3;
-  c.machine.gearbox.carrier_speed_hz = 4.377 * speed_factor;
-  c.diagnosis.use_baseline = false;
   cfg.channels.push_back(c);
   return cfg;
 }

@@ -25,13 +25,8 @@
 #include <nlohmann/json.hpp>
 
 #include "config/json_reader.hpp"
+#include "daemon/app/channel_processing.hpp"
 #include "daemon/dds/dds_config.hpp"
-#include "diag/chain_params.hpp"
-#include "diag/health_monitor.hpp"
-#include "diag/machine_config.hpp"
-#include "encoder/encoder_config.hpp"
-#include "io/ring_config.hpp"
-#include "io/window_scheduler.hpp"
 
 namespace torsion::daemon::app {
 
@@ -65,17 +60,11 @@ struct SourceConfig {
   nlohmann::json options = nlohmann::json::object();  // validated by the plugin
 };
 
-struct ChannelConfig {
+struct ChannelConfig : ChannelProcessing {
   std::string name;    // unique; [A-Za-z0-9_-], 1..32 characters
   std::string source;  // the SourceConfig::name it reads
   int source_channel = 0;
   ChannelInput input = ChannelInput::kEncoderTicks;
-  encoder::EncoderConfig encoder;
-  io::RingConfig ring;
-  io::WindowConfig window;
-  diag::MachineConfig machine;
-  diag::ChainParams chain;
-  diag::HealthMonitorParams diagnosis;
 };
 
 struct DaemonConfig {

@@ -22,6 +22,7 @@ PipelineConfig from_daemon_config(const app::DaemonConfig& cfg) {
   for (std::size_t i = 0; i < cfg.channels.size(); ++i) {
     const app::ChannelConfig& c = cfg.channels[i];
     ChannelSpec ch;
+    static_cast<app::ChannelProcessing&>(ch) = c;
     ch.pointer = "/channels/" + std::to_string(i);
     ch.name = c.name;
     ch.source = cfg.sources.size();
@@ -29,12 +30,6 @@ PipelineConfig from_daemon_config(const app::DaemonConfig& cfg) {
       if (cfg.sources[s].name == c.source) ch.source = s;
     ch.source_channel = static_cast<std::uint32_t>(c.source_channel);
     ch.input = c.input == app::ChannelInput::kIas ? ChannelInput::ias : ChannelInput::encoder_ticks;
-    ch.encoder = c.encoder;
-    ch.ring = c.ring;
-    ch.window = c.window;
-    ch.machine = c.machine;
-    ch.chain = c.chain;
-    ch.diagnosis = c.diagnosis;
     out.channels.push_back(std::move(ch));
   }
   return out;

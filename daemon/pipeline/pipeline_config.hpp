@@ -12,12 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "diag/chain_params.hpp"
-#include "diag/health_monitor.hpp"
-#include "diag/machine_config.hpp"
-#include "encoder/encoder_config.hpp"
-#include "io/ring_config.hpp"
-#include "io/window_scheduler.hpp"
+#include "daemon/app/channel_processing.hpp"
 
 namespace torsion::daemon::app {
 struct DaemonConfig;
@@ -34,17 +29,12 @@ struct SourceSpec {
   std::string options_pointer;  // where the options sit in the config document, for messages
 };
 
-struct ChannelSpec {
+// encoder, ring, window, machine, chain, diagnosis: the channel config section's (ChannelProcessing).
+struct ChannelSpec : app::ChannelProcessing {
   std::string name;
   std::size_t source = 0;          // index into PipelineConfig::sources
   std::uint32_t source_channel = 0;
   ChannelInput input = ChannelInput::encoder_ticks;
-  encoder::EncoderConfig encoder;
-  io::RingConfig ring;
-  io::WindowConfig window;
-  diag::MachineConfig machine;
-  diag::ChainParams chain;
-  diag::HealthMonitorParams diagnosis;
   std::string pointer;             // "/channels/N", for messages
 };
 

@@ -24,6 +24,19 @@ bool params_ok(const ArFitParams& p) noexcept {
   return p.order >= 1 && p.order <= kMaxArOrder;
 }
 
+// One order step of the Levinson recursion, shared by Yule-Walker and Burg: with reflection
+// coefficient k, a_m[i] = a_(m-1)[i] + k a_(m-1)[m-i] for 0 < i < m, and a_m[m] = k; in place,
+// pairing the coefficients from both ends.
+void raise_order(double* a, int m, double k) noexcept {
+  for (int i = 1, j = m - 1; i <= j; ++i, --j) {
+    const double ai = a[i];
+    const double aj = a[j];
+    a[i] = ai + k * aj;
+    if (i != j) a[j] = aj + k * ai;
+  }
+  a[m] = k;
+}
+
 }  // namespace
 
 void validate(const ArFitParams& p) {
@@ -180,13 +193,7 @@ Status ArFitter::Impl::yule_walker(std::span<const float> x, int p) {
     for (int i = 1; i < m; ++i) acc += a[i] * r[static_cast<std::size_t>(m - i)];
     const double k = -acc / e;
     if (!(std::fabs(k) < 1.0)) return Status::kNumerical;
-    for (int i = 1, j = m - 1; i <= j; ++i, --j) {
-      const double ai = a[i];
-      const double aj = a[j];
-      a[i] = ai + k * aj;
-      if (i != j) a[j] = aj + k * ai;
-    }
-    a[m] = k;
+    raise_order(a, m, k);
     e *= (1.0 - k * k);
     err[static_cast<std::size_t>(m)] = e;
     if (m < p) std::copy(a, a + m + 1, row(m));
@@ -225,13 +232,7 @@ Status ArFitter::Impl::burg(std::span<const float> x, double mu, int p) {
       f[i] = fi + k * bi1;
       b[i] = bi1 + k * fi;
     }
-    for (int i = 1, j = m - 1; i <= j; ++i, --j) {
-      const double ai = a[i];
-      const double aj = a[j];
-      a[i] = ai + k * aj;
-      if (i != j) a[j] = aj + k * ai;
-    }
-    a[m] = k;
+    raise_order(a, m, k);
     e *= (1.0 - k * k);
     err[mm] = e;
     if (m < p) std::copy(a, a + m + 1, row(m));

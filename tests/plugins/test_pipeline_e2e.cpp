@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "pipeline_test_util.hpp"
+#include "tests/support/paper_channel.hpp"
 
 using namespace torsion::daemon::pipeline;
 using namespace torsion::daemon::pipeline::testing;
@@ -21,18 +22,8 @@ PipelineConfig paper_config(const std::string& fault) {
   cfg.plugin_dir = TORSION_PLUGIN_BUILD_DIR;
   cfg.data_dir = TORSION_SOURCE_DIR;
   cfg.sources = {source("sim0", "simulator", {{"mode", "free_running"}, {"fault", fault}, {"seed", 7}})};
-  ChannelSpec c = channel("carrier", 0, ChannelInput::encoder_ticks, 65536, 32768);
-  c.ring.capacity = 1 << 20;
-  c.ring.overrun = torsion::io::OverrunPolicy::drop_newest;  // free-running: the source must not outrun us silently
-  c.machine.rotating_race = torsion::diag::RotatingRace::outer;
-  c.machine.bearing.rolling_elements = 8;
-  c.machine.bearing.element_diameter_m = 0.01;
-  c.machine.bearing.pitch_diameter_m = 0.07;
-  c.machine.has_gearbox = true;
-  c.machine.gearbox.teeth = {21, 39, 99};
-  c.machine.gearbox.planets = 3;
-  c.machine.gearbox.carrier_speed_hz = 4.377;
-  c.diagnosis.use_baseline = false;  // a faulty machine from the start: judge absolute scores
+  // drop_newest: free-running, the source must not outrun us silently
+  ChannelSpec c = torsion::test::paper_carrier_channel("carrier", 0);
   c.diagnosis.hysteresis_windows = 3;
   cfg.channels = {c};
   return cfg;

@@ -19,6 +19,7 @@
 #include "daemon/pipeline/pipeline.hpp"
 #include "daemon/pipeline/plugin_loader.hpp"
 #include "vcan_env.hpp"
+#include "tests/support/paper_channel.hpp"
 
 namespace {
 
@@ -29,24 +30,7 @@ using namespace std::chrono_literals;
 // The shipped machine (as in socketcan_e2e_test.cpp): paper gearbox, 5000-line encoder on the
 // carrier, planet bearing with a rotating outer race.
 pl::ChannelSpec channel(const std::string& name, std::size_t source) {
-  pl::ChannelSpec c;
-  c.name = name;
-  c.source = source;
-  c.source_channel = 0;
-  c.input = pl::ChannelInput::encoder_ticks;
-  c.window.length = 65536;
-  c.window.hop = 32768;
-  c.ring.capacity = 1 << 20;
-  c.ring.overrun = torsion::io::OverrunPolicy::drop_newest;
-  c.machine.rotating_race = torsion::diag::RotatingRace::outer;
-  c.machine.bearing.rolling_elements = 8;
-  c.machine.bearing.element_diameter_m = 0.01;
-  c.machine.bearing.pitch_diameter_m = 0.07;
-  c.machine.has_gearbox = true;
-  c.machine.gearbox.teeth = {21, 39, 99};
-  c.machine.gearbox.planets = 3;
-  c.machine.gearbox.carrier_speed_hz = 4.377;
-  c.diagnosis.use_baseline = false;  // faulty from the start: judge absolute scores
+  pl::ChannelSpec c = torsion::test::paper_carrier_channel(name, source);
   c.diagnosis.hysteresis_windows = 2;
   return c;
 }

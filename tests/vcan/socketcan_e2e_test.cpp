@@ -19,6 +19,7 @@
 
 #include "daemon/pipeline/pipeline.hpp"
 #include "vcan_env.hpp"
+#include "tests/support/paper_channel.hpp"
 
 namespace {
 
@@ -42,24 +43,7 @@ pl::PipelineConfig config(const std::string& ifname) {
                                                     {"counter_clock_hz", 80e6}, {"nominal_rate_hz", 21900}}})}};
   s.options_pointer = "/sources/0/options";
   cfg.sources = {s};
-  pl::ChannelSpec c;
-  c.name = "carrier";
-  c.source = 0;
-  c.source_channel = 0;
-  c.input = pl::ChannelInput::encoder_ticks;
-  c.window.length = 65536;
-  c.window.hop = 32768;
-  c.ring.capacity = 1 << 20;
-  c.ring.overrun = torsion::io::OverrunPolicy::drop_newest;
-  c.machine.rotating_race = torsion::diag::RotatingRace::outer;
-  c.machine.bearing.rolling_elements = 8;
-  c.machine.bearing.element_diameter_m = 0.01;
-  c.machine.bearing.pitch_diameter_m = 0.07;
-  c.machine.has_gearbox = true;
-  c.machine.gearbox.teeth = {21, 39, 99};
-  c.machine.gearbox.planets = 3;
-  c.machine.gearbox.carrier_speed_hz = 4.377;
-  c.diagnosis.use_baseline = false;  // faulty from the start: judge absolute scores
+  pl::ChannelSpec c = torsion::test::paper_carrier_channel("carrier", 0);
   c.diagnosis.hysteresis_windows = 2;
   cfg.channels = {c};
   return cfg;
