@@ -91,7 +91,7 @@ torsion_topics_DiagnosisState diagnosis_from_name(std::string_view name) noexcep
 }
 
 std::uint32_t quality_flags(const pipeline::AnalysisRecord& record) noexcept {
-  return (record.result.flags & 0xFFFFu) | ((record.window_flags & 0xFFu) << kWindowFlagShift);
+  return (record.result.flags & ~(0xFFu << kWindowFlagShift)) | ((record.window_flags & 0xFFu) << kWindowFlagShift);
 }
 
 void to_fault_indicators(const pipeline::AnalysisRecord& r, FaultIndicators& out,

@@ -7,6 +7,8 @@
 #include <string>
 
 #include "diag/classifier.hpp"
+#include "dsp/cepstrum_whitening.hpp"
+#include "dsp/conditioning.hpp"
 #include "dsp/envelope.hpp"
 #include "dsp/kurtogram.hpp"
 #include "dsp/linear_prediction.hpp"
@@ -20,6 +22,14 @@ namespace torsion::diag {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// Flags that leave a diagnosis standing but halve its confidence: what was analysed is not all
+// the machine said (samples missing, stuck, clipped or cut).
+// Samples on each side of a repair whose cepstrum-whitened value is not trusted (blank_repairs).
+constexpr int kCepstrumSpread = 64;
+
+constexpr std::uint32_t kDoubtFlags =
+    quality::kClipped | quality::kGap | quality::kEncoderErrors | quality::kDropout | quality::kTruncated;
 
 double seconds(Clock::time_point a, Clock::time_point b) noexcept {
   return std::chrono::duration<double>(b - a).count();
@@ -46,6 +56,28 @@ bool looks_clipped(std::span<const float> x) noexcept {
   return at_hi >= limit || at_lo >= limit;
 }
 
+// Share of the 4th moment within +- halfwidth samples of the largest sample: MED maximises
+// kurtosis, and a single event (a repair, a glitch the conditioner let through) maximises it best
+// of all. A fault is a train of impulses, so an output carried by one event is not a fault's
+// (docs/chain.md). halfwidth: the MED filter's length, the spread it gives one event.
+double largest_event_share(std::span<const float> y, std::size_t halfwidth) noexcept {
+  double sum = 0, top = -1;
+  std::size_t at = 0;
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    const double q = static_cast<double>(y[i]) * y[i] * y[i] * y[i];
+    sum += q;
+    if (q > top) {
+      top = q;
+      at = i;
+    }
+  }
+  if (!(sum > 0)) return 1.0;
+  double event = 0;
+  for (std::size_t i = at > halfwidth ? at - halfwidth : 0; i < std::min(y.size(), at + halfwidth + 1); ++i)
+    event += static_cast<double>(y[i]) * y[i] * y[i] * y[i];
+  return event / sum;
+}
+
 // Peak-held decimation of a spectrum onto an order axis.
 void to_order_spectrum(std::span<const float> amp, double bin_order, double max_order, OrderSpectrum& out) noexcept {
   out.bins = 0;
@@ -62,6 +94,24 @@ void to_order_spectrum(std::span<const float> amp, double bin_order, double max_
   }
   out.bins = static_cast<std::uint32_t>(bins);
   out.order_step = bin_order * static_cast<double>(d);
+}
+
+dsp::ConditioningParams conditioning_params(const ConditioningChainParams& p) {
+  dsp::ConditioningParams c;
+  c.enabled = p.enabled;
+  c.outlier_factor = p.outlier_factor;
+  c.max_outlier_run = static_cast<std::size_t>(p.max_outlier_run);
+  c.min_dropout_run = static_cast<std::size_t>(p.min_dropout_run);
+  c.max_dropout_run = static_cast<std::size_t>(p.max_dropout_run);
+  return c;
+}
+
+dsp::BandCriterion band_criterion(BandSelection s) noexcept {
+  switch (s) {
+    case BandSelection::infogram: return dsp::BandCriterion::kSpectralNegentropy;
+    case BandSelection::infogram_average: return dsp::BandCriterion::kAverageNegentropy;
+    default: return dsp::BandCriterion::kSpectralKurtosis;
+  }
 }
 
 dsp::ArFitParams ar_params(const LpParams& p) {
@@ -85,6 +135,9 @@ struct Chain::Impl {
   double nominal_fs;
   int max_lp_order;
 
+  dsp::ConditioningParams condp;
+  dsp::Conditioner conditioner;
+  dsp::CepstrumWhitening cepstrum;
   dsp::ArFitParams ar;
   dsp::MedParams medp;
   dsp::ArFitter fitter;
@@ -94,6 +147,7 @@ struct Chain::Impl {
   dsp::Envelope envelope;
   dsp::Spectrum spectrum;
 
+  std::vector<float> conditioned;
   std::vector<float> residual;
   std::vector<float> med_out;
   std::vector<float> ses;
@@ -103,6 +157,8 @@ struct Chain::Impl {
   double bin_hz = 0;
   bool lp_held = false, med_held = false;
   FamilySet families;
+  std::array<FamilyLines, kMaxFamilies> family_lines{};
+  std::vector<LineReading> line_scratch = std::vector<LineReading>(kFaultKinds * kMaxFamilyLines);
   WindowResult result;
   std::uint64_t sequence = 0;
 
@@ -113,6 +169,9 @@ struct Chain::Impl {
         fft_size(next_pow2(std::max<std::size_t>(max_win, std::size_t{1} << (p.band.max_level + 4)))),
         nominal_fs(fs),
         max_lp_order(p.lp.auto_order ? p.lp.max_order : p.lp.order),
+        condp(conditioning_params(p.conditioning)),
+        conditioner(max_win),
+        cepstrum(max_win),
         ar(ar_params(p.lp)),
         fitter(max_win, max_lp_order),
         model(max_lp_order),
@@ -120,6 +179,7 @@ struct Chain::Impl {
         kurtogram(fft_size, p.band.max_level),
         envelope(fft_size),
         spectrum(fft_size, dsp::WindowType::kHann, true),
+        conditioned(max_win),
         residual(max_win),
         med_out(max_win),
         ses(fft_size / 2 + 1),
@@ -137,14 +197,35 @@ struct Chain::Impl {
   }
 
   const WindowResult& analyze(std::span<const float> x, const WindowContext& ctx) noexcept;
+  std::span<const float> condition(std::span<const float> x, WindowResult& r) noexcept;
   void run_lp(std::span<const float> x, WindowResult& r) noexcept;
+  void blank_repairs(int lead, int tail) noexcept;
   void run_med(WindowResult& r) noexcept;
   dsp::Band choose_band(std::span<const float> xd, double fs, WindowResult& r) noexcept;
+
+  // The rotating race's comb, where unbalance and looseness put lines on any machine: as found
+  // in the spectrum when it shows there (exact), else from kinematics.
+  [[nodiscard]] double nuisance_hz(const WindowResult& r) const noexcept {
+    for (std::size_t i = 0; i < families.count; ++i) {
+      const FamilyResult& f = r.families[i];
+      if (f.kind == FamilyKind::race_rotation && f.evaluated)
+        return (f.found_hz > 0 && f.snr_db >= kLineDetectDb) ? f.found_hz : f.expected_hz;
+    }
+    return families.race_hz;
+  }
 };
 
 void Chain::Impl::run_lp(std::span<const float> x, WindowResult& r) noexcept {
   residual_n = 0;
-  if (params.lp.enabled) {
+  if (params.lp.enabled && params.whitening == Whitening::cepstrum) {
+    if (cepstrum.apply(x, residual) == dsp::Status::kOk) {
+      residual_n = x.size();
+      blank_repairs(kCepstrumSpread, kCepstrumSpread);
+      r.kurtosis_lp = dsp::kurtosis(std::span<const float>(residual.data(), residual_n));
+      return;
+    }
+    r.flags |= quality::kLpFailed;
+  } else if (params.lp.enabled) {
     bool ok = true;
     if (params.lp.fit == FitMode::per_window || !lp_held) {
       ok = fitter.fit(x, ar, model) == dsp::Status::kOk;
@@ -152,6 +233,7 @@ void Chain::Impl::run_lp(std::span<const float> x, WindowResult& r) noexcept {
     }
     if (ok && model.fitted() && model.filter(x, residual, residual_n) == dsp::Status::kOk) {
       r.lp_order = model.order();
+      blank_repairs(2, model.order() + 2);  // residual j predicts x[j + p] from x[j .. j + p - 1]
       r.kurtosis_lp = dsp::kurtosis(std::span<const float>(residual.data(), residual_n));
       return;
     }
@@ -164,6 +246,31 @@ void Chain::Impl::run_lp(std::span<const float> x, WindowResult& r) noexcept {
   r.kurtosis_lp = r.kurtosis_raw;
 }
 
+// The whitened residual is zeroed where it was computed from repaired samples: residual sample j
+// depends on input samples [j - lead, j + tail] (LP: the p predictors before it; CPW: a short
+// spread), and a repair's error, however small, comes out of a whitening filter as an impulse that
+// MED would lock onto. A few hundred zeroed samples cost the envelope nothing.
+void Chain::Impl::blank_repairs(int lead, int tail) noexcept {
+  for (const dsp::RepairedSpan& sp : conditioner.repaired_spans()) {
+    const std::size_t b = sp.begin > static_cast<std::size_t>(tail) ? sp.begin - static_cast<std::size_t>(tail) : 0;
+    const std::size_t e = std::min(residual_n, sp.end + static_cast<std::size_t>(lead));
+    for (std::size_t j = b; j < e; ++j) residual[j] = 0.0f;
+  }
+}
+
+// Spikes, dropouts and denormals repaired into `conditioned` (dsp/conditioning.hpp); what was found
+// is flagged. Returns the window the chain goes on with.
+std::span<const float> Chain::Impl::condition(std::span<const float> x, WindowResult& r) noexcept {
+  const dsp::ConditioningReport c = conditioner.condition(x, std::span<float>(conditioned.data(), x.size()), condp);
+  // kConstant: nothing but zeros and denormals (flushed) - the check after this refuses it.
+  if (c.status != dsp::Status::kOk && c.status != dsp::Status::kNonFinite && c.status != dsp::Status::kConstant)
+    return x;
+  if (c.outlier_runs > 0) r.flags |= quality::kOutliers;
+  if (c.dropout_runs > 0 || c.long_dropout_runs > 0) r.flags |= quality::kDropout;
+  if (c.denormals > 0) r.flags |= quality::kDenormal;
+  return std::span<const float>(conditioned.data(), x.size());
+}
+
 void Chain::Impl::run_med(WindowResult& r) noexcept {
   const std::span<const float> in(residual.data(), residual_n);
   med_n = 0;
@@ -174,8 +281,7 @@ void Chain::Impl::run_med(WindowResult& r) noexcept {
       const dsp::MedResult mr = med.design(in, medp, std::span<float>(med_out.data(), out_n));
       ok = mr.status == dsp::Status::kOk;
       r.med_iterations = mr.iterations;
-      if (ok && !mr.converged && params.med.tolerance > 0 && mr.iterations < params.med.max_iterations)
-        r.flags |= quality::kMedNotConverged;
+      if (ok && !mr.converged && params.med.tolerance > 0) r.flags |= quality::kMedNotConverged;
       if (ok && params.med.fit == FitMode::baseline) med_held = true;
       if (ok) med_n = out_n;
     } else {
@@ -184,8 +290,9 @@ void Chain::Impl::run_med(WindowResult& r) noexcept {
       if (ok) med_n = written;
     }
     if (ok && med_n > 0) {
-      r.kurtosis_med = dsp::kurtosis(std::span<const float>(med_out.data(), med_n));
-      if (std::isfinite(r.kurtosis_med)) return;
+      const std::span<const float> y(med_out.data(), med_n);
+      r.kurtosis_med = dsp::kurtosis(y);
+      if (std::isfinite(r.kurtosis_med) && largest_event_share(y, static_cast<std::size_t>(params.med.filter_length)) <= params.med.max_event_share) return;
     }
     r.flags |= quality::kMedFailed;
   }
@@ -206,7 +313,8 @@ dsp::Band Chain::Impl::choose_band(std::span<const float> xd, double fs, WindowR
     }
     const dsp::BandChoice c = kurtogram.band_kurtosis(xd, band);
     if (c.status == dsp::Status::kOk) r.band_sk = c.spectral_kurtosis;
-  } else if (bp.selection == BandSelection::kurtogram) {
+  } else if (bp.selection == BandSelection::kurtogram || bp.selection == BandSelection::infogram ||
+             bp.selection == BandSelection::infogram_average) {
     // The band must hold the fault lines: no level finer than min_bandwidth_factor x the highest fault fundamental.
     double f_max = 0;
     for (std::size_t i = 0; i < kFaultKinds && i < families.count; ++i)
@@ -217,6 +325,7 @@ dsp::Band Chain::Impl::choose_band(std::span<const float> xd, double fs, WindowR
     dsp::KurtogramParams kp;
     kp.max_level = level;
     kp.min_low = std::clamp(bp.min_low_hz / fs, 0.0, 0.45);
+    kp.criterion = band_criterion(bp.selection);
     const dsp::BandChoice c = kurtogram.compute(xd, kp);
     if (c.status == dsp::Status::kOk) {
       band = c.band;
@@ -277,11 +386,17 @@ const WindowResult& Chain::Impl::analyze(std::span<const float> x, const WindowC
     r.times.total_s = seconds(t0, Clock::now());
     return r;
   }
+  x = condition(x, r);
+  if (dsp::check_signal(x, min_window()) != dsp::Status::kOk) {  // e.g. a window of denormals only
+    r.flags |= quality::kConstant;
+    r.times.total_s = seconds(t0, Clock::now());
+    return r;
+  }
+  if (looks_clipped(x)) r.flags |= quality::kClipped;  // plateaus survive conditioning
   const dsp::Moments m = dsp::moments(x);
   r.rms = m.rms;
   r.crest_factor = m.crest_factor;
   r.kurtosis_raw = m.kurtosis;
-  if (looks_clipped(x)) r.flags |= quality::kClipped;
   const auto t1 = Clock::now();
   r.times.checks_s = seconds(t0, t1);
 
@@ -310,13 +425,16 @@ const WindowResult& Chain::Impl::analyze(std::span<const float> x, const WindowC
   const SpectrumView view{ses, bin_hz};
   r.family_count = static_cast<std::uint8_t>(families.count);
   for (std::size_t i = 0; i < families.count; ++i)
-    r.families[i] = evaluate_family(families.specs[i], view, params.families, ref, max_hz, floor_scratch);
+    r.families[i] = evaluate_family(families.specs[i], view, params.families, ref, max_hz, floor_scratch,
+                                    &family_lines[i]);
   for (std::size_t i = 0; i < kFaultKinds; ++i)
     if (!r.families[i].evaluated) r.flags |= quality::kNarrowBand;
-  const auto scores = fault_scores(std::span<const FamilyResult>(r.families.data(), families.count),
-                                   params.classifier, bin_hz);
-  r.diagnosis = decide(scores, params.classifier);
-  if (r.flags & (quality::kClipped | quality::kGap | quality::kEncoderErrors)) r.diagnosis.confidence *= 0.5;
+  const FaultEvidence evidence = fault_scores(std::span<const FamilyResult>(r.families.data(), families.count),
+                                   std::span<const FamilyLines>(family_lines.data(), families.count),
+                                   nuisance_hz(r), params.classifier, params.families.snr_clip_db, bin_hz,
+                                   line_scratch);
+  r.diagnosis = diagnose(evidence, params.classifier);
+  if (r.flags & quality::kDoubtFlags) r.diagnosis.confidence *= 0.5;
   const auto t6 = Clock::now();
   r.times.families_s = seconds(t5, t6);
 

@@ -1,47 +1,52 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-// From fault-family readings to one of healthy / inner_race / outer_race / ball.
+// From the lines read in the squared-envelope spectrum to one of healthy / inner_race /
+// outer_race / ball: the diagnosis model of docs/chain.md ("Diagnosis").
 //
-// Fault score of a family: the mean SNR of its harmonics that no other explanation claims, plus
-// sideband_weight times its sideband SNR above the noise level of a sideband reading
-// (kSidebandNoiseDb). Harmonics that coincide with another fault family's comb (CWRU: 2 BPFI ~ 3
-// BPFO) or with the rotating race's harmonics (2 BPFI ~ 11 x shaft) are shared and left out.
-// A family with no lines of its own (the paper's planet bearing: BSF^c = 2 BPFO^c and
-// 2 BSF^c = 3 BPFI^c, so every ball line is an outer-race or inner-race line) is scored by
-// explaining away: all its lines, minus what the families it shares with show on their own lines -
-// a real ball fault leaves the odd BPFO^c harmonics empty, a real outer-race fault fills them.
-// The cage lattice: the fixed race's comb is n_b x the cage speed, so a ball fault's lattice
-// n BSF +- k f_cg fills it; when the cage line shows and the ball's sidebands are about as strong as
-// that comb, the comb is claimed by the lattice (docs/chain.md).
-// Sidebands (f_o^c for the outer race, f_cg^c for the ball) then add their share. The best score
-// above detect_db is the diagnosis; below it, healthy.
+// Each fault hypothesis H predicts a pattern of lines (diag/families.hpp): its harmonics n F_H,
+// the sidebands its modulation must put around them, and (ball) the modulating cage line itself.
+// The evidence of one line is how far it stands above what a noise-only reading gives,
+//     e = clamp(SNR - line_noise_db, 0, snr_clip_db),
+// and the evidence of a pattern is the mean over its harmonics plus sideband_weight x the mean
+// over its sidebands plus modulation_weight x the mean over its modulation lines.
+// One score for every hypothesis, whatever the bearing:
+//     score_H = P_H - contrast_weight x max over H' != H of A_H'
+// P_H: the evidence of H's own pattern. A_H': the evidence of the lines that a competing
+// hypothesis H' predicts and H does not (within coincidence_bins): a fault must show its own lines
+// and must not be better explained by another fault's pattern. Lines on the rotating race's comb
+// (unbalance, looseness: present on healthy machines) are nuisance lines and count for nobody.
+// This needs no special case for coincident geometry: on the paper's planet bearing every BPFI^c
+// line sits on the ball's cage lattice (BPFI^c = n_b f_cg^c), so an inner-race fault is told from a
+// ball fault by the lattice lines between the BPFI^c lines, which only a ball fault fills.
 //
-// Offline (one file, no baseline) the scores are judged absolutely; a monitor judges them against
-// a healthy baseline instead (HealthMonitor), since a healthy planet bearing already shows lines at
-// multiples of BPFI^c (varying compliance, NOTES.md).
+// Offline (one file, no baseline) the scores are judged absolutely against detect_db; a monitor
+// judges them against a healthy baseline (HealthMonitor; torsion-analyze --baseline), since a
+// healthy planet bearing already shows lines at multiples of BPFI^c (docs/model.md).
 
 #include <array>
 #include <span>
 
 #include "diag/chain_params.hpp"
+#include "diag/families.hpp"
 #include "diag/window_result.hpp"
 
 namespace torsion::diag {
 
-inline constexpr double kSidebandNoiseDb = 4.0;
+// Scores (inner_race, outer_race, ball) from the line readings of the first three families of
+// `families` (the order of expected_families()); `lines[i]` belongs to `families[i]`. A family not
+// evaluated scores 0 and predicts nothing. `nuisance_hz`: the rotating race's speed (0: none).
+// `scratch` holds at least 2 x kMaxFamilyLines readings (sorted copies); nothing allocates.
+FaultEvidence fault_scores(std::span<const FamilyResult> families,
+                           std::span<const FamilyLines> lines, double nuisance_hz, const ClassifierParams& params,
+                           double snr_clip_db, double bin_hz, std::span<LineReading> scratch) noexcept;
 
-// Scores (inner_race, outer_race, ball) of the first three families of `families` (the order of
-// expected_families()); families not evaluated score 0. A harmonic that falls (within 2.5 bins of
-// bin_hz) on another fault family's comb or on the rotating race's comb is shared: a family is
-// scored on its own (unshared) harmonics when it has at least two, else on all of them minus what
-// the families it shares with show on their own lines.
-std::array<double, kFaultKinds> fault_scores(std::span<const FamilyResult> families,
-                                             const ClassifierParams& params, double bin_hz) noexcept;
-
-// State and confidence from scores: best score >= detect_db (after subtracting `offset_db` of each
+// The diagnosis of an evidence: decide() on its scores, with the evidence kept beside them.
+// State and confidence from scores (decide): best score >= detect_db (after subtracting `offset_db` of each
 // kind, e.g. a baseline) is a fault. Confidence: healthy 1 - e^(-d/s)/2 in (0.5, 1], d the distance
 // below the threshold; fault (1 - e^(-d/s)/2)(1 - e^(-m/s)/2) in [0.25, 1], d the distance above it
 // and m the margin over the runner-up; s = confidence_scale_db.
+Diagnosis diagnose(const FaultEvidence& evidence, const ClassifierParams& params,
+                 const std::array<double, kFaultKinds>& offset_db = {}) noexcept;
 Diagnosis decide(const std::array<double, kFaultKinds>& scores, const ClassifierParams& params,
                  const std::array<double, kFaultKinds>& offset_db = {}) noexcept;
 

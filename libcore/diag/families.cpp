@@ -12,14 +12,15 @@ constexpr std::size_t kMaxFloorHalfBins = 4096;
 constexpr std::size_t kMaxCombCandidates = 4000;
 constexpr double kTiny = 1e-30;
 
-FamilySpec make(FamilyKind kind, double f, double m1 = 0, double m2 = 0, bool cross = false, float odd = 1.0f) {
+FamilySpec make(FamilyKind kind, double f, double m1 = 0, double m2 = 0, bool cross = false,
+                bool modulation_lines = false) {
   FamilySpec s;
   s.kind = kind;
   s.fundamental_hz = f;
   s.mod1_hz = m1;
   s.mod2_hz = m2;
   s.cross_terms = cross;
-  s.odd_weight = odd;
+  s.modulation_lines = modulation_lines;
   return s;
 }
 
@@ -78,7 +79,7 @@ FamilySet expected_families(const MachineConfig& m, double reference_hz) noexcep
     // eq. 37 and Section 4.2: n BPFO^c +- l f_o^c +- k f_cg^c
     set.specs[1] = make(FamilyKind::outer_race, bf.bpfo_hz, race, cage, true);
   }
-  set.specs[2] = make(FamilyKind::ball, bf.bsf_hz, cage, 0, false, 0.5f);  // eq. 39, even harmonics strongest
+  set.specs[2] = make(FamilyKind::ball, bf.bsf_hz, cage, 0, false, true);  // eq. 39, and the cage line
   set.specs[3] = make(FamilyKind::cage, cage);
   set.specs[4] = make(FamilyKind::race_rotation, race);
   set.count = 5;
@@ -105,7 +106,9 @@ float local_floor(std::span<const float> a, std::size_t lo, std::size_t hi, std:
 }
 
 FamilyResult evaluate_family(const FamilySpec& spec, const SpectrumView& sv, const FamilyParams& p,
-                             double reference_hz, double max_hz, std::span<float> scratch) noexcept {
+                             double reference_hz, double max_hz, std::span<float> scratch,
+                             FamilyLines* lines) noexcept {
+  if (lines != nullptr) lines->clear();
   FamilyResult r;
   r.kind = spec.kind;
   r.expected_hz = spec.fundamental_hz;
@@ -135,8 +138,7 @@ FamilyResult evaluate_family(const FamilySpec& spec, const SpectrumView& sv, con
         const auto k = static_cast<std::size_t>(x);
         if (k + 1 >= a.size()) break;
         const float v = std::max(a[k], a[k + 1]);
-        const double w = (n % 2 == 1) ? spec.odd_weight : 1.0;
-        s += w * std::log(static_cast<double>(v) + kTiny);
+        s += std::log(static_cast<double>(v) + kTiny);
       }
       if (s > best) {
         best = s;
@@ -164,9 +166,9 @@ FamilyResult evaluate_family(const FamilySpec& spec, const SpectrumView& sv, con
     r.harmonic_snr_db[static_cast<std::size_t>(n - 1)] = static_cast<float>(snr);
     r.harmonic_hz[static_cast<std::size_t>(n - 1)] = static_cast<float>(static_cast<double>(at) * bin);
     if (snr >= kLineDetectDb) ++found;
-    const double w = (n % 2 == 1) ? spec.odd_weight : 1.0;
-    score += w * clipped(snr);
-    wsum += w;
+    score += clipped(snr);
+    wsum += 1.0;
+    if (lines != nullptr) lines->push(n * f_found, snr, LineRole::harmonic, n);
 
     // Sidebands around this harmonic, read against the same floor.
     auto sideband = [&](double offset_hz) {
@@ -174,8 +176,10 @@ FamilyResult evaluate_family(const FamilySpec& spec, const SpectrumView& sv, con
       if (f <= 0 || f >= max_hz || std::abs(offset_hz) < 3 * bin) return;
       std::size_t where = 0;
       const float v = peak_near(a, f / bin, 1, where);
-      sb_sum += clipped(snr_db_of(v, floor));
+      const double sb_snr = snr_db_of(v, floor);
+      sb_sum += clipped(sb_snr);
       ++sb_count;
+      if (lines != nullptr) lines->push(f, sb_snr, LineRole::sideband, n);
     };
     for (int l = 1; l <= p.sidebands; ++l) {
       if (spec.mod1_hz > 0) {
@@ -196,6 +200,20 @@ FamilyResult evaluate_family(const FamilySpec& spec, const SpectrumView& sv, con
           sideband(-m1 - m2);
         }
       }
+    }
+  }
+  // The modulating source's own lines (ball: k f_cage), each against its own local floor.
+  if (spec.modulation_lines && spec.mod1_hz > 0) {
+    const double m = spec.mod1_hz * ratio;
+    const std::size_t mw = std::min(floor_halfwidth_bins(m, bin, p), scratch.size() / 2 - 1);
+    for (int k = 1; k <= std::max(1, p.sidebands); ++k) {
+      const double centre = k * m / bin;
+      if (centre < 4 || k * m >= max_hz) break;
+      std::size_t at = 0;
+      const float peak = peak_near(a, centre, 1, at);
+      const auto c = static_cast<std::size_t>(std::lround(centre));
+      const float floor = local_floor(a, c > mw ? c - mw : 1, c + mw + 1, c - 2, c + 3, scratch);
+      if (lines != nullptr) lines->push(k * m, snr_db_of(peak, floor), LineRole::modulation, k);
     }
   }
   r.evaluated = true;

@@ -19,6 +19,10 @@ const char* quality::flag_name(std::uint32_t bit) noexcept {
     case kLpFailed: return "lp_failed";
     case kMedFailed: return "med_failed";
     case kMedNotConverged: return "med_not_converged";
+    case kOutliers: return "outliers";
+    case kDropout: return "dropout";
+    case kDenormal: return "denormal";
+    case kTruncated: return "truncated";
     default: return "";
   }
 }

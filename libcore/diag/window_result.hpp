@@ -33,9 +33,16 @@ inline constexpr std::uint32_t kSpeedMismatch = 1u << 9;   // measured speed far
 inline constexpr std::uint32_t kNarrowBand = 1u << 10;     // demodulation band too narrow for the first harmonics
 inline constexpr std::uint32_t kLpFailed = 1u << 11;       // AR fit failed: raw window used
 inline constexpr std::uint32_t kMedFailed = 1u << 12;      // MED failed: LP residual used
-inline constexpr std::uint32_t kMedNotConverged = 1u << 13;
-inline constexpr std::uint32_t kUpstreamMask = kGap | kEncoderErrors;
+inline constexpr std::uint32_t kMedNotConverged = 1u << 13;   // MED stopped at its iteration cap
+inline constexpr std::uint32_t kOutliers = 1u << 14;          // isolated spikes found and repaired before analysis
+inline constexpr std::uint32_t kDropout = 1u << 15;           // a short run of stuck samples found and repaired
+inline constexpr std::uint32_t kDenormal = 1u << 24;          // subnormal samples (flushed to zero): check the scaling
+inline constexpr std::uint32_t kTruncated = 1u << 25;         // upstream: the file ended before its header said
+inline constexpr std::uint32_t kUpstreamMask = kGap | kEncoderErrors | kTruncated;
 inline constexpr std::uint32_t kFatalFlags = kNonFinite | kConstant | kTooShort | kTooLong | kBadRate | kNoSpeed;
+// Flags that leave a diagnosis standing but halve its confidence: what was analysed is not all
+// the machine said (samples missing, stuck, clipped or cut).
+inline constexpr std::uint32_t kDoubtFlags = kClipped | kGap | kEncoderErrors | kDropout | kTruncated;
 // Name of one flag bit ("gap", "clipped", ...), or "" for an unknown bit.
 const char* flag_name(std::uint32_t bit) noexcept;
 }  // namespace quality
@@ -63,10 +70,20 @@ struct FamilyResult {
 };
 inline constexpr double kLineDetectDb = 10.0;
 
+// The evidence behind a diagnosis (diag/classifier.hpp): for each fault hypothesis, the
+// evidence of its own line pattern, that of the strongest rival pattern, and the score.
+struct FaultEvidence {
+  std::array<double, kFaultKinds> scores_db{};   // own - contrast_weight x rival, >= 0
+  std::array<double, kFaultKinds> pattern_db{};  // evidence of the hypothesis's own lines
+  std::array<double, kFaultKinds> rival_db{};    // strongest evidence of lines only a rival predicts
+};
+
 struct Diagnosis {
   DiagnosisState state = DiagnosisState::unknown;
   double confidence = 0;                           // 0..1
-  std::array<double, kFaultKinds> scores_db{};    // inner_race, outer_race, ball (after explaining-away)
+  std::array<double, kFaultKinds> scores_db{};    // inner_race, outer_race, ball
+  std::array<double, kFaultKinds> pattern_db{};   // see FaultEvidence
+  std::array<double, kFaultKinds> rival_db{};
 };
 
 // A one-sided amplitude spectrum on an order axis: bin k at k * order_step orders of the

@@ -5,6 +5,7 @@
 #include <cctype>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -132,6 +133,57 @@ std::string variable_number(const std::string& name) {
   return d;
 }
 
+// The top-level data elements of a level-5 MAT file (a 128-byte header, then elements
+// [type u32][bytes u32][data]; miMATRIX padded to 8 bytes, miCOMPRESSED not): how many are whole
+// before the first that runs past the end of the file, and by how much it does. matio does not
+// notice: it reads a cut variable's missing data as whatever its buffer held (or zeros), so the
+// reader checks the layout itself. Tags only; nothing is decompressed.
+struct Mat5Layout {
+  std::size_t whole = 0;      // elements complete (all of them when nothing is cut)
+  std::uint64_t missing = 0;  // bytes the last element declares beyond the end of the file; 0: intact
+};
+
+Mat5Layout mat5_layout(const std::string& path) {
+  Mat5Layout l;
+  std::error_code ec;
+  const std::uint64_t size = std::filesystem::file_size(path, ec);
+  if (ec || size < 128) return l;
+  std::ifstream f(path, std::ios::binary);
+  unsigned char h[128];
+  if (!f.read(reinterpret_cast<char*>(h), sizeof h)) return l;
+  bool big_endian = false;  // the endian indicator reads "IM" when written little-endian
+  if (h[126] == 'M' && h[127] == 'I') {
+    big_endian = true;
+  } else if (!(h[126] == 'I' && h[127] == 'M')) {
+    return l;
+  }
+  const auto u32 = [big_endian](const unsigned char* c) {
+    const auto b = [c](int i) { return static_cast<std::uint32_t>(c[i]); };
+    return big_endian ? (b(0) << 24 | b(1) << 16 | b(2) << 8 | b(3))
+                      : (b(3) << 24 | b(2) << 16 | b(1) << 8 | b(0));
+  };
+  const unsigned version = big_endian ? (h[124] << 8 | h[125]) : (h[125] << 8 | h[124]);
+  if (version != 0x0100) return l;  // 7.3 (HDF5) or unknown: not walked
+  constexpr std::uint32_t kMiCompressed = 15;
+  std::uint64_t at = 128;
+  while (at + 8 <= size) {
+    unsigned char tag[8];
+    f.seekg(static_cast<std::streamoff>(at));
+    if (!f.read(reinterpret_cast<char*>(tag), sizeof tag)) return Mat5Layout{};
+    const std::uint32_t type = u32(tag);
+    if ((type >> 16) != 0) return Mat5Layout{};  // a packed small element at the top: not a layout we know
+    const std::uint64_t end = at + 8 + u32(tag + 4);
+    if (end > size) {
+      l.missing = end - size;
+      return l;
+    }
+    ++l.whole;
+    at = type == kMiCompressed ? end : (end + 7) / 8 * 8;
+  }
+  if (at < size) l.missing = at + 8 - size;  // cut inside a tag
+  return l;
+}
+
 std::string names_of(const std::vector<VarInfo>& vars) {
   std::string s;
   for (const auto& v : vars) s += (s.empty() ? "" : ", ") + v.name;
@@ -151,18 +203,17 @@ static matvar_t* struct_field(matvar_t* v, const std::string& field) {
   return nullptr;
 }
 
-Signal read_mat(const std::string& path, const ReadOptions& o) {
-  {
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) throw SignalError(path, "no such file");
-  }
-  MatPtr mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
-  if (!mat) throw SignalError(path, "not a readable MATLAB .mat file");
-  const std::vector<VarInfo> vars = list_variables(mat.get());
+// The variable choice and the read (see signal_reader.hpp). Only the first `whole` variables
+// (in file order) are complete.
+static Signal read_chosen(const std::string& path, const ReadOptions& o, mat_t* mat,
+                          const std::vector<VarInfo>& vars, std::size_t whole) {
   auto has = [&](const std::string& n) {
     return std::any_of(vars.begin(), vars.end(), [&](const VarInfo& v) { return v.name == n; });
   };
-
+  auto complete = [&](const std::string& n) {
+    const auto it = std::find_if(vars.begin(), vars.end(), [&](const VarInfo& v) { return v.name == n; });
+    return it != vars.end() && static_cast<std::size_t>(it - vars.begin()) < whole;
+  };
   Signal s;
   s.format = Format::mat;
   std::string name = o.variable;
@@ -204,7 +255,7 @@ Signal read_mat(const std::string& path, const ReadOptions& o) {
   }
   if (!has(name)) throw SignalError(path, "no variable '" + name + "' (variables: " + names_of(vars) + ")");
 
-  VarPtr v(Mat_VarRead(mat.get(), name.c_str()));
+  VarPtr v(Mat_VarRead(mat, name.c_str()));
   if (!v) throw SignalError(path, "cannot read variable '" + name + "'");
   if (!field.empty()) {
     if (v->class_type != MAT_C_STRUCT) throw SignalError(path, "variable '" + name + "' is not a struct");
@@ -229,11 +280,42 @@ Signal read_mat(const std::string& path, const ReadOptions& o) {
     s.variable = name;
     // CWRU: X<rec>RPM beside X<rec>_DE_time.
     const std::string rpm = name.substr(0, name.find('_')) + "RPM";
-    if (rpm != name && has(rpm)) {
-      VarPtr r(Mat_VarRead(mat.get(), rpm.c_str()));
+    if (rpm != name && has(rpm) && complete(rpm)) {  // a cut one would read as garbage
+      VarPtr r(Mat_VarRead(mat, rpm.c_str()));
       if (r) s.shaft_speed_hz_hint = scalar(r.get()) / 60.0;
     }
   }
+  return s;
+}
+
+Signal read_mat(const std::string& path, const ReadOptions& o) {
+  {
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) throw SignalError(path, "no such file");
+  }
+  MatPtr mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
+  if (!mat) throw SignalError(path, "not a readable MATLAB .mat file");
+  const std::vector<VarInfo> vars = list_variables(mat.get());
+  // Cut short? matio lists the variables in file order, one per top-level element, so the first
+  // layout.whole of them are complete. The variable read must be; one after it may be cut (the
+  // signal is then read, with truncated set). Any failure on a cut file says it looks truncated.
+  const Mat5Layout layout = mat5_layout(path);
+  if (layout.missing == 0) return read_chosen(path, o, mat.get(), vars, vars.size());
+  const std::string cut = "looks truncated (it ends " + std::to_string(layout.missing) +
+                          " byte(s) before its last variable does)";
+  Signal s;
+  try {
+    s = read_chosen(path, o, mat.get(), vars, layout.whole);
+  } catch (const SignalError& e) {
+    std::string why = e.what();
+    if (why.rfind(path + ": ", 0) == 0) why.erase(0, path.size() + 2);
+    throw SignalError(path, cut + ": " + why);
+  }
+  const std::string top = s.variable.substr(0, s.variable.find('.'));
+  const auto it = std::find_if(vars.begin(), vars.end(), [&](const VarInfo& v) { return v.name == top; });
+  if (it == vars.end() || static_cast<std::size_t>(it - vars.begin()) >= layout.whole)
+    throw SignalError(path, cut + ": variable '" + top + "' is cut short");
+  s.truncated = true;
   return s;
 }
 

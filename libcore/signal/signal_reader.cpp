@@ -5,6 +5,7 @@
 #include <cctype>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -80,6 +81,48 @@ std::vector<std::string_view> split_row(std::string_view line) {
   return out;
 }
 
+// Bytes that a RIFF/RIFX WAV's 'data' chunk, or a FORM AIFF/AIFC's 'SSND' chunk, declares beyond
+// the end of the file (libsndfile quietly shortens the chunk to what is there): 0 if it fits, if
+// the file is no such container or has no such chunk, and for the "length unknown" 0xFFFFFFFF
+// that streaming writers leave. Reads chunk headers only.
+std::uint64_t missing_data_bytes(const std::string& path) {
+  std::error_code ec;
+  const std::uint64_t size = std::filesystem::file_size(path, ec);
+  if (ec) return 0;
+  std::ifstream f(path, std::ios::binary);
+  unsigned char h[12];
+  if (!f.read(reinterpret_cast<char*>(h), sizeof h)) return 0;
+  const auto is = [](const unsigned char* p, const char* id) { return std::memcmp(p, id, 4) == 0; };
+  bool big_endian = false;
+  const char* data_id = "data";
+  if (is(h, "RIFF") && is(h + 8, "WAVE")) {
+    big_endian = false;
+  } else if (is(h, "RIFX") && is(h + 8, "WAVE")) {
+    big_endian = true;
+  } else if (is(h, "FORM") && (is(h + 8, "AIFF") || is(h + 8, "AIFC"))) {
+    big_endian = true;
+    data_id = "SSND";
+  } else {
+    return 0;
+  }
+  std::uint64_t at = 12;
+  for (int chunk = 0; chunk < 4096 && at + 8 <= size; ++chunk) {
+    unsigned char c[8];
+    f.seekg(static_cast<std::streamoff>(at));
+    if (!f.read(reinterpret_cast<char*>(c), sizeof c)) return 0;
+    const auto b = [&](int i) { return static_cast<std::uint32_t>(c[i]); };
+    const std::uint32_t len = big_endian ? (b(4) << 24 | b(5) << 16 | b(6) << 8 | b(7))
+                                         : (b(7) << 24 | b(6) << 16 | b(5) << 8 | b(4));
+    if (is(c, data_id)) {
+      if (len == 0xFFFFFFFFu) return 0;
+      const std::uint64_t end = at + 8 + len;
+      return end > size ? end - size : 0;
+    }
+    at += 8 + std::uint64_t{len} + (len & 1u);  // chunks are padded to an even size
+  }
+  return 0;
+}
+
 bool parse_number(std::string_view s, double& v) {
   if (s.empty()) return false;
   const std::string tmp(s);
@@ -110,12 +153,20 @@ Signal read_sndfile(const std::string& path, const ReadOptions& o) {
   s.format = Format::sndfile;
   s.sample_rate_hz = info.samplerate;
   s.variable = "channel " + std::to_string(o.channel);
+  sf_count_t frames = 0;
   for (;;) {
     const sf_count_t got = sf_readf_float(f.get(), block.data(), kBlockFrames);
     if (got <= 0) break;
+    frames += got;
     for (sf_count_t i = 0; i < got; ++i) s.samples.push_back(block[static_cast<std::size_t>(i) * chans + o.channel]);
   }
   if (s.samples.empty()) throw SignalError(path, "could not read samples: " + std::string(sf_strerror(f.get())));
+  // Cut short: fewer frames decoded than the header counts (FLAC and most others; not for the
+  // lossy streams, whose count may be an estimate), or - WAV, AIFF, where libsndfile shortens the
+  // count to the file - a data chunk declared longer than the file.
+  const int major = info.format & SF_FORMAT_TYPEMASK;
+  const bool counted = major != SF_FORMAT_OGG && major != SF_FORMAT_MPEG && info.frames != SF_COUNT_MAX;
+  s.truncated = (counted && frames < info.frames) || missing_data_bytes(path) > 0;
   return s;
 }
 
@@ -156,14 +207,18 @@ Signal read_raw_f32(const std::string& path, const ReadOptions&) {
   require_readable(path);
   const auto bytes = std::filesystem::file_size(path);
   if (bytes == 0) throw SignalError(path, "holds no samples");
-  if (bytes % sizeof(float) != 0)
-    throw SignalError(path, "size " + std::to_string(bytes) + " bytes is not a whole number of float32 samples");
+  if (bytes < sizeof(float))
+    throw SignalError(path, "size " + std::to_string(bytes) + " bytes is less than one float32 sample");
   Signal s;
   s.format = Format::raw_f32;
   s.variable = "float32";
+  // A size that is not a multiple of 4: a file cut short; the whole samples are read, the
+  // trailing bytes dropped.
+  s.truncated = bytes % sizeof(float) != 0;
   s.samples.resize(bytes / sizeof(float));
   std::ifstream in(path, std::ios::binary);
-  in.read(reinterpret_cast<char*>(s.samples.data()), static_cast<std::streamsize>(bytes));
+  in.read(reinterpret_cast<char*>(s.samples.data()),
+          static_cast<std::streamsize>(s.samples.size() * sizeof(float)));
   if (!in) throw SignalError(path, "short read");
   return s;
 }

@@ -14,10 +14,13 @@
 //   (the variable ending in _DE_time; record numbers and variable names do not always match, so
 //   the file name's record number only breaks ties), else the only numeric vector in the file.
 //   CWRU's X<rec>RPM gives the shaft speed.
-// - raw float32 little-endian (.f32, .raw, .bin): no rate in the file.
+// - raw float32 little-endian (.f32, .raw, .bin): no rate in the file; a size that is not a
+//   multiple of 4 reads the whole samples and sets Signal::truncated.
 //
 // Every failure throws SignalError naming the file and the reason (unreadable, empty, no such
-// variable - with the list of variables present -, a malformed CSV row with its line number).
+// variable - with the list of variables present -, a malformed CSV row with its line number, a
+// .mat file that looks truncated). A file cut short but still readable is read, with
+// Signal::truncated set.
 
 #include <cstddef>
 #include <stdexcept>
@@ -45,6 +48,13 @@ struct Signal {
   double shaft_speed_hz_hint = 0;   // what the file says (CWRU X*RPM / 60, MFPT bearing.rate; 0: nothing)
   std::string variable;             // MAT variable read, CSV column, WAV channel
   Format format = Format::automatic;
+  // The file ends before its own header says it should (a copy or a recording cut short):
+  // a WAV/AIFF data chunk declared longer than the file holds, fewer frames decoded than the
+  // header's count (FLAC and the other libsndfile formats), a raw float32 file whose size is not
+  // a multiple of 4 (the trailing bytes are dropped), a .mat file whose variables after the one
+  // read are cut (a cut signal variable throws instead: matio would return garbage for it).
+  // `samples` holds what could be read, whole frames only. CSV has no header to check against.
+  bool truncated = false;
 };
 
 class SignalError : public std::runtime_error {

@@ -66,6 +66,10 @@ TEST(DdsMapping, QualityFlagsKeepChainBitsAndShiftWindowBits) {
   // The IDL constants are the diag::quality bits, one for one.
   EXPECT_EQ(torsion_topics_QUALITY_NON_FINITE, diag::quality::kNonFinite);
   EXPECT_EQ(torsion_topics_QUALITY_MED_NOT_CONVERGED, diag::quality::kMedNotConverged);
+  EXPECT_EQ(torsion_topics_QUALITY_OUTLIERS, diag::quality::kOutliers);
+  EXPECT_EQ(torsion_topics_QUALITY_DROPOUT, diag::quality::kDropout);
+  EXPECT_EQ(torsion_topics_QUALITY_DENORMAL, diag::quality::kDenormal);
+  EXPECT_EQ(torsion_topics_QUALITY_TRUNCATED, diag::quality::kTruncated);
   EXPECT_EQ(torsion_topics_QUALITY_FATAL, diag::quality::kFatalFlags);
   EXPECT_EQ(dds::quality_flag_names(flags), nlohmann::json({"gap", "speed_mismatch", "window_gap"}));
   EXPECT_EQ(dds::quality_flag_names(1u << 30), nlohmann::json({"bit_30"}));

@@ -5,6 +5,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -252,4 +253,74 @@ TEST_F(AnalyzeCli, MatFileWithMachineFromTheCommandLine) {
   EXPECT_EQ(j.at("variable"), "X105_DE_time");
   EXPECT_NEAR(j.at("machine").at("shaft_speed_hz").get<double>(), 1797.0 / 60.0, 0.2);
   EXPECT_EQ(j.at("diagnosis").at("state"), "inner_race");
+}
+
+namespace {
+
+// A slightly faulty window: weak inner-race impulses that an absolute threshold calls a fault.
+std::vector<float> weak_inner(double amplitude, std::uint64_t seed) {
+  torsion::diag::SyntheticSignal s;
+  s.sample_rate_hz = 12000;
+  s.seed = seed;
+  s.fault_hz = 5.4152 * 29.95;
+  s.mod1_hz = 29.95;
+  s.mod1_depth = 0.5;
+  s.resonance_hz = 3300;
+  s.damping_ratio = 0.04;
+  s.noise_rms = 0.15;
+  s.impulse_amplitude = amplitude;
+  std::vector<float> x(65536);
+  torsion::diag::synthesize(s, x);
+  return x;
+}
+
+}  // namespace
+
+// --baseline judges the scores against a healthy reference, from a signal or a saved file; a
+// baseline of another machine or chain is refused with what differs.
+TEST_F(AnalyzeCli, BaselineFromASignalOrASavedFile) {
+  // A machine whose "healthy" state already carries the same lines: judged against itself it is healthy.
+  const fs::path ref = write_raw("ref.f32", weak_inner(0.15, 1));
+  write_text("ref.json", sidecar());
+  const fs::path same = write_raw("same.f32", weak_inner(0.15, 2));
+  write_text("same.json", sidecar());
+  const fs::path worse = write_raw("worse.f32", weak_inner(0.5, 3));
+  write_text("worse.json", sidecar());
+  const Outcome abs = run(same.string() + " --json");
+  ASSERT_EQ(abs.status, 0) << abs.err;
+  ASSERT_EQ(nlohmann::json::parse(abs.out).at("diagnosis").at("state"), "inner_race");
+  const Outcome rel = run(same.string() + " --json --baseline " + ref.string());
+  ASSERT_EQ(rel.status, 0) << rel.err;
+  const auto jr = nlohmann::json::parse(rel.out);
+  EXPECT_EQ(jr.at("diagnosis").at("state"), "healthy");
+  EXPECT_GT(jr.at("baseline").at("scores_db").at("inner_race").get<double>(), 3.0);
+  EXPECT_EQ(jr.at("baseline").at("margin_db").get<double>(), 6.0);
+  // A fault that grew stands out of the same baseline, saved and loaded.
+  const fs::path saved = dir_ / "baseline.json";
+  const Outcome sv = run(ref.string() + " --save-baseline " + saved.string());
+  ASSERT_EQ(sv.status, 0) << sv.err;
+  const Outcome grown = run(worse.string() + " --json --baseline " + saved.string());
+  ASSERT_EQ(grown.status, 0) << grown.err;
+  EXPECT_EQ(nlohmann::json::parse(grown.out).at("diagnosis").at("state"), "inner_race");
+  // Another chain config, another machine: refused, naming the field.
+  const Outcome chain = run(worse.string() + " --harmonics 6 --baseline " + saved.string());
+  EXPECT_EQ(chain.status, 2);
+  EXPECT_NE(chain.err.find("/chain/families/harmonics"), std::string::npos) << chain.err;
+  const Outcome mach = run(worse.string() + " --shaft-hz 25 --baseline " + saved.string());
+  EXPECT_EQ(mach.status, 2);
+  EXPECT_NE(mach.err.find("/machine/shaft_speed_hz"), std::string::npos) << mach.err;
+  const Outcome missing = run(worse.string() + " --baseline " + (dir_ / "nope.json").string());
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.err.find("nope.json"), std::string::npos) << missing.err;
+}
+
+// A raw file cut mid-sample is read (whole samples) and flagged truncated, not silently analysed.
+TEST_F(AnalyzeCli, TruncatedFileIsFlagged) {
+  const fs::path sig = write_raw("cut.f32", inner_fault());
+  write_text("cut.json", sidecar());
+  fs::resize_file(sig, fs::file_size(sig) - 2);
+  const Outcome r = run(sig.string() + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto flags = nlohmann::json::parse(r.out).at("flags");
+  EXPECT_NE(std::find(flags.begin(), flags.end(), "truncated"), flags.end()) << flags.dump();
 }

@@ -216,6 +216,86 @@ TEST(ChainBadInput, ClippedAndGapsAreFlaggedWithLowerConfidence) {
   EXPECT_LE(g.diagnosis.confidence, 0.5);
 }
 
+// One EMI spike at 5x the window's peak must not flip a diagnosis: it is found, flagged, repaired,
+// and the whitened residual is blanked around the repair (docs/chain.md, "Conditioning").
+TEST(ChainBadInput, OneSpikeKeepsTheDiagnosisAndIsFlagged) {
+  for (const MachineConfig& m : {cwru_drive_end(), paper_planet_bearing()}) {
+    const double fs = m.has_gearbox ? 20000.0 : 12000.0;
+    Chain chain(ChainParams{}, m, 65536, fs);
+    const WindowContext ctx{fs, 0, m.nominal_reference_hz(), 0};
+    for (FamilyKind k : {FamilyKind::inner_race, FamilyKind::outer_race, FamilyKind::race_rotation}) {
+      auto x = make_window(m, k, fs, 21);
+      const WindowResult clean = chain.analyze(x, ctx);
+      EXPECT_EQ(clean.flags & quality::kOutliers, 0u) << "no spike, no flag";
+      float peak = 0;
+      for (float v : x) peak = std::max(peak, std::abs(v - (m.has_gearbox ? 27.5f : 0.0f)));
+      x[x.size() / 3] += 5 * peak;
+      const WindowResult& r = chain.analyze(x, ctx);
+      SCOPED_TRACE(std::string(to_string(expected_state(k))) + (m.has_gearbox ? " planet" : " fixed axis"));
+      EXPECT_NE(r.flags & quality::kOutliers, 0u);
+      EXPECT_EQ(r.diagnosis.state, clean.diagnosis.state);
+      for (std::size_t i = 0; i < kFaultKinds; ++i)
+        EXPECT_NEAR(r.diagnosis.scores_db[i], clean.diagnosis.scores_db[i], 3.0) << "kind " << i;
+      // Without conditioning the spike carries the chain (the failure this guards against).
+      ChainParams raw;
+      raw.conditioning.enabled = false;
+      Chain unguarded(raw, m, 65536, fs);
+      if (k != FamilyKind::race_rotation) {
+        EXPECT_LT(unguarded.analyze(x, ctx).diagnosis.scores_db[static_cast<std::size_t>(k)],
+                  clean.diagnosis.scores_db[static_cast<std::size_t>(k)]);
+      }
+    }
+  }
+}
+
+// A short dropout (samples stuck at zero, a lost packet) is flagged, filled, and does not flip the
+// diagnosis; its confidence is halved. Denormal samples are flagged and flushed; a window of
+// denormals only is constant. A truncated file's flag comes from upstream and halves confidence.
+TEST(ChainBadInput, DropoutDenormalAndTruncationAreFlagged) {
+  const MachineConfig m = cwru_drive_end();
+  Chain chain(ChainParams{}, m, 65536, 12000.0);
+  const WindowContext ctx{12000.0, 0, m.shaft_speed_hz, 0};
+  auto x = make_window(m, FamilyKind::inner_race, 12000.0, 9);
+  const WindowResult clean = chain.analyze(x, ctx);
+  auto gap = x;
+  std::fill(gap.begin() + 30000, gap.begin() + 30200, 0.0f);
+  const WindowResult& d = chain.analyze(gap, ctx);
+  EXPECT_NE(d.flags & quality::kDropout, 0u);
+  EXPECT_EQ(d.diagnosis.state, clean.diagnosis.state);
+  EXPECT_LE(d.diagnosis.confidence, 0.5 * clean.diagnosis.confidence + 1e-9);
+  auto den = x;
+  for (std::size_t i = 0; i < den.size(); i += 97) den[i] = 1e-40f;
+  const WindowResult& dn = chain.analyze(den, ctx);
+  EXPECT_NE(dn.flags & quality::kDenormal, 0u);
+  EXPECT_EQ(dn.flags & quality::kClipped, 0u);
+  EXPECT_EQ(dn.diagnosis.state, clean.diagnosis.state);
+  std::vector<float> only(65536);
+  for (std::size_t i = 0; i < only.size(); ++i) only[i] = (i % 3 == 0 ? 1e-40f : -2e-39f);
+  const WindowResult& o = chain.analyze(only, ctx);
+  EXPECT_NE(o.flags & quality::kDenormal, 0u);
+  EXPECT_NE(o.flags & quality::kConstant, 0u);
+  EXPECT_EQ(o.flags & quality::kClipped, 0u);
+  EXPECT_EQ(o.diagnosis.state, DiagnosisState::unknown);
+  const WindowResult& t = chain.analyze(x, WindowContext{12000.0, 0, m.shaft_speed_hz, quality::kTruncated});
+  EXPECT_NE(t.flags & quality::kTruncated, 0u);
+  EXPECT_LE(t.diagnosis.confidence, 0.5 * clean.diagnosis.confidence + 1e-9);
+}
+
+// MED maximises kurtosis, and one residual event maximises it best: such an output is set aside.
+TEST(ChainBadInput, MedLockedOnOneEventIsSetAside) {
+  const MachineConfig m = cwru_drive_end();
+  Chain chain(ChainParams{}, m, 65536, 12000.0);
+  const WindowContext ctx{12000.0, 0, m.shaft_speed_hz, 0};
+  auto x = make_window(m, FamilyKind::race_rotation, 12000.0, 3);  // healthy: nothing for MED to find
+  x[20000] += 2.0f;  // a step-like glitch below the spike threshold: LP makes it one residual event
+  x[20001] -= 2.0f;
+  const WindowResult& r = chain.analyze(x, ctx);
+  if (r.flags & quality::kMedFailed) {
+    EXPECT_DOUBLE_EQ(r.kurtosis_med, r.kurtosis_lp);  // the LP residual went on
+  }
+  EXPECT_EQ(r.diagnosis.state, DiagnosisState::healthy);
+}
+
 TEST(ChainBadInput, SpeedFarFromNominalIsFlagged) {
   const MachineConfig m = cwru_drive_end();
   Chain chain(ChainParams{}, m, 65536, 12000.0);

@@ -57,7 +57,7 @@ TEST(Families, PlanetBearingInCarrierFrameMatchesPaper) {
   EXPECT_TRUE(s.specs[1].cross_terms);
   EXPECT_NEAR(s.specs[2].fundamental_hz, 76.18, 0.02);  // eq. 39
   EXPECT_NEAR(s.specs[2].mod1_hz, 6.349, 0.002);
-  EXPECT_FLOAT_EQ(s.specs[2].odd_weight, 0.5f);
+  EXPECT_TRUE(s.specs[2].modulation_lines);  // the cage line itself is ball evidence
 }
 
 TEST(Families, FixedAxisBearingUsesRotatingInnerRace) {
@@ -136,87 +136,174 @@ TEST(Families, HarmonicsStopAtBandEdge) {
 }
 
 namespace {
-FamilyResult family(FamilyKind k, double f, std::initializer_list<float> snr, double sb = 0) {
-  FamilyResult r;
-  r.kind = k;
-  r.evaluated = true;
-  r.expected_hz = r.found_hz = f;
-  r.harmonics = static_cast<std::uint8_t>(snr.size());
-  std::size_t i = 0;
-  double s = 0;
-  for (float v : snr) {
-    r.harmonic_snr_db[i++] = v;
-    s += v;
+
+// The classifier on synthetic squared-envelope spectra: a floor with the lines a fault puts there,
+// read by the real family reading and scored by fault_scores (docs/chain.md, "Diagnosis").
+class Synthetic {
+ public:
+  Synthetic(const MachineConfig& m, double reference_hz, double bin_hz = 0.1, double max_hz = 2500.0)
+      : set_(expected_families(m, reference_hz)), bin_(bin_hz), a_(static_cast<std::size_t>(max_hz / bin_hz)) {
+    unsigned state = 7;  // a floor that varies like a real one: 1 +- 0.3, deterministic
+    for (auto& v : a_) {
+      state = state * 1103515245u + 12345u;
+      v = 1.0f + 0.3f * (static_cast<float>((state >> 8) % 1000) / 500.0f - 1.0f);
+    }
   }
-  r.snr_db = s / static_cast<double>(snr.size());
-  r.sideband_snr_db = sb;
-  return r;
-}
+  void line(double hz, double snr_db) {
+    const auto k = static_cast<std::size_t>(std::lround(hz / bin_));
+    if (k > 0 && k < a_.size()) a_[k] = std::max(a_[k], static_cast<float>(std::pow(10.0, snr_db / 20.0)));
+  }
+  const FamilySet& set() const { return set_; }
+  FaultEvidence scores(const ClassifierParams& cp = {}) {
+    FamilyParams fp;
+    std::vector<float> scratch(floor_scratch_size(0, 0, fp));
+    std::vector<FamilyResult> res(set_.count);
+    std::vector<FamilyLines> lines(set_.count);
+    const double max_hz = bin_ * static_cast<double>(a_.size() - 1);
+    for (std::size_t i = 0; i < set_.count; ++i)
+      res[i] = evaluate_family(set_.specs[i], SpectrumView{a_, bin_}, fp, set_.reference_hz, max_hz, scratch, &lines[i]);
+    std::vector<LineReading> work(kFaultKinds * kMaxFamilyLines);
+    return fault_scores(res, lines, set_.race_hz, cp, fp.snr_clip_db, bin_, work);
+  }
+
+ private:
+  FamilySet set_;
+  double bin_;
+  std::vector<float> a_;
+};
+
+DiagnosisState verdict(const FaultEvidence& e) { return diagnose(e, ClassifierParams{}).state; }
+
 }  // namespace
 
-// The paper's planet bearing: BSF^c = 2 BPFO^c and 2 BSF^c = 3 BPFI^c, so a ball fault's lines are
-// all outer-race lines. Explaining away must still tell them apart.
-TEST(Classifier, PlanetBallAndOuterRaceAreToldApart) {
-  const double bpfi = 50.79, bpfo = 38.09, bsf = 76.18;
-  ClassifierParams cp;
-  // Ball fault: lines at n BSF, even ones strong; odd BPFO harmonics empty.
-  std::vector<FamilyResult> ball = {
-      family(FamilyKind::inner_race, bpfi, {2, 2, 25, 2, 2, 25, 2, 2}),
-      family(FamilyKind::outer_race, bpfo, {2, 20, 2, 28, 2, 20, 2, 28}),
-      family(FamilyKind::ball, bsf, {20, 28, 20, 28, 20, 28, 20, 28}, 14),
-      family(FamilyKind::race_rotation, 11.11, {1, 1, 1, 1, 1, 1, 1, 1})};
-  const auto sb = fault_scores(ball, cp, 0.1);
-  EXPECT_GT(sb[2], sb[1] + 6);
-  EXPECT_EQ(decide(sb, cp).state, DiagnosisState::ball);
-  // Outer-race fault: every BPFO harmonic, hence also every BSF line.
-  std::vector<FamilyResult> outer = {
-      family(FamilyKind::inner_race, bpfi, {2, 2, 25, 2, 2, 25, 2, 2}),
-      family(FamilyKind::outer_race, bpfo, {28, 28, 28, 28, 28, 28, 28, 28}, 15),
-      family(FamilyKind::ball, bsf, {28, 28, 28, 28, 28, 28, 28, 28}),
-      family(FamilyKind::race_rotation, 11.11, {1, 1, 1, 1, 1, 1, 1, 1})};
-  const auto so = fault_scores(outer, cp, 0.1);
-  EXPECT_GT(so[1], so[2] + 6);
-  EXPECT_EQ(decide(so, cp).state, DiagnosisState::outer_race);
+// The paper's planet bearing: f_b^c = BPFO^c, so every ball harmonic is an outer-race harmonic
+// and the two are told apart by what modulates them: the cage (ball) or the outer race's own turn.
+TEST(Classifier, PlanetBallAndOuterRaceAreToldApartByTheirModulation) {
+  const MachineConfig m = paper_planet_bearing();
+  const double fc = m.gearbox.carrier_speed_hz;
+  {
+    Synthetic sp(m, fc);
+    const auto& f = sp.set();
+    const double bsf = f.specs[2].fundamental_hz, cage = f.cage_hz;
+    for (int n = 1; n <= 8; ++n) {
+      sp.line(n * bsf, 26);
+      for (int k = 1; k <= 3; ++k) {
+        sp.line(n * bsf + k * cage, 18);
+        sp.line(n * bsf - k * cage, 18);
+      }
+    }
+    for (int k = 1; k <= 3; ++k) sp.line(k * cage, 20);
+    const FaultEvidence e = sp.scores();
+    EXPECT_EQ(verdict(e), DiagnosisState::ball) << e.scores_db[0] << " " << e.scores_db[1] << " " << e.scores_db[2];
+    EXPECT_GT(e.scores_db[2], e.scores_db[1] + 6);
+  }
+  {
+    Synthetic sp(m, fc);
+    const auto& f = sp.set();
+    const double bpfo = f.specs[1].fundamental_hz, fo = f.race_hz;
+    for (int n = 1; n <= 8; ++n) {
+      sp.line(n * bpfo, 26);
+      for (int l = 1; l <= 2; ++l) {
+        sp.line(n * bpfo + l * fo, 22);
+        sp.line(n * bpfo - l * fo, 22);
+      }
+    }
+    const FaultEvidence e = sp.scores();
+    EXPECT_EQ(verdict(e), DiagnosisState::outer_race) << e.scores_db[0] << " " << e.scores_db[1] << " " << e.scores_db[2];
+    EXPECT_GT(e.scores_db[1], e.scores_db[2] + 6);
+  }
 }
 
-// For any bearing the fixed race's comb is n_b x the cage speed (planet bearing: BPFI^c = 8 f_cg^c,
-// BPFO^c = 6 f_cg^c, BSF^c = 12 f_cg^c). A spalled ball, modulated by the load zone once per cage
-// turn, fills the whole f_cg^c lattice and so every BPFI^c line (figures of the virtual gearbox's
-// ball case, 4 s window): the lattice claims the inner comb when its sidebands are about as strong
-// and the cage line shows; a real inner-race comb stands above a weak lattice and keeps its score.
-TEST(Classifier, CageLatticeClaimsTheFixedRaceComb) {
-  const double cage = 6.372, bpfi = 8 * cage, bpfo = 6 * cage, bsf = 12 * cage;
-  ClassifierParams cp;
-  auto set = [&](double ball_sb, float cage_snr) {
-    return std::vector<FamilyResult>{family(FamilyKind::inner_race, bpfi, {27, 28, 32, 25, 27, 29, 22, 26}),
-                                     family(FamilyKind::outer_race, bpfo, {11, 32, 15, 32, 16, 30, 16, 29}, 6.7),
-                                     family(FamilyKind::ball, bsf, {33, 32, 31, 30, 29, 24, 27, 31}, ball_sb),
-                                     family(FamilyKind::cage, cage, {cage_snr, 3, 3, 3, 3, 3, 3, 3}),
-                                     family(FamilyKind::race_rotation, 11.15, {1, 1, 1, 1, 1, 1, 1, 1})};
-  };
-  const auto ball = set(24.4, 80);  // snr_db of the cage family = mean of its harmonics: (80 + 21) / 8 > 10
-  const auto sb = fault_scores(ball, cp, 0.15);
-  EXPECT_EQ(decide(sb, cp).state, DiagnosisState::ball) << sb[0] << " " << sb[1] << " " << sb[2];
-  EXPECT_GT(sb[2], sb[0] + 10);
-  // Weak lattice (an inner-race fault): the comb keeps its score.
-  const auto si = fault_scores(set(4.7, 80), cp, 0.15);
-  EXPECT_EQ(decide(si, cp).state, DiagnosisState::inner_race);
-  // No cage line: the lattice explains nothing.
-  const auto sn = fault_scores(set(24.4, 3), cp, 0.15);
-  EXPECT_EQ(decide(sn, cp).state, DiagnosisState::inner_race);
+// BPFI^c = n_b f_cg^c: a spalled ball's cage lattice fills every BPFI^c line, and an inner-race
+// fault is told from it by the lattice lines between the BPFI^c lines, which only the ball fills.
+TEST(Classifier, InnerRaceCombIsNotTakenForTheBallsCageLattice) {
+  const MachineConfig m = paper_planet_bearing();
+  const double fc = m.gearbox.carrier_speed_hz;
+  Synthetic inner(m, fc);
+  const double bpfi = inner.set().specs[0].fundamental_hz;
+  for (int n = 1; n <= 8; ++n) inner.line(n * bpfi, 24);
+  const FaultEvidence ei = inner.scores();
+  EXPECT_EQ(verdict(ei), DiagnosisState::inner_race) << ei.scores_db[0] << " " << ei.scores_db[2];
+  Synthetic ball(m, fc);
+  const double cage = ball.set().cage_hz;
+  for (int k = 1; k <= 100; ++k) ball.line(k * cage, 20);  // the whole lattice, BPFI^c lines included
+  const FaultEvidence eb = ball.scores();
+  EXPECT_EQ(verdict(eb), DiagnosisState::ball) << eb.scores_db[0] << " " << eb.scores_db[2];
 }
 
-TEST(Classifier, SharedShaftHarmonicsDoNotMakeAFault) {
-  // 2 BPFI within a bin of 11 x shaft (CWRU): even harmonics on shaft lines only.
-  const double shaft = 29.95, bpfi = 11.0 * shaft / 2.0;
-  std::vector<FamilyResult> f = {family(FamilyKind::inner_race, bpfi, {3, 25, 3, 25, 3, 25, 3, 25}),
-                                 family(FamilyKind::outer_race, 107.3, {3, 3, 3, 3, 3, 3, 3, 3}),
-                                 family(FamilyKind::ball, 141.1, {3, 3, 3, 3, 3, 3, 3, 3}),
-                                 family(FamilyKind::race_rotation, shaft, {25, 25, 25, 25, 25, 25, 25, 25})};
+// CWRU 6205, inner race rotating: each fault with the evidence Randall & Antoni (2011) list.
+TEST(Classifier, FixedAxisBearingFaultsAndTheirModulation) {
+  const MachineConfig m = cwru_drive_end();
+  const double fr = m.shaft_speed_hz;
+  {
+    Synthetic sp(m, fr);
+    const double bpfi = sp.set().specs[0].fundamental_hz;
+    for (int n = 1; n <= 8; ++n) {
+      sp.line(n * bpfi, 24 - n);
+      sp.line(n * bpfi + fr, 16);
+      sp.line(n * bpfi - fr, 16);
+    }
+    const FaultEvidence e = sp.scores();
+    EXPECT_EQ(verdict(e), DiagnosisState::inner_race) << e.scores_db[0];
+  }
+  {
+    Synthetic sp(m, fr);
+    const double bpfo = sp.set().specs[1].fundamental_hz;
+    for (int n = 1; n <= 8; ++n) sp.line(n * bpfo, 26 - n);
+    const FaultEvidence e = sp.scores();
+    EXPECT_EQ(verdict(e), DiagnosisState::outer_race) << e.scores_db[1];
+  }
+  {
+    // Ball: 2 x spin (the family's fundamental) with cage sidebands, and the cage line itself.
+    Synthetic sp(m, fr);
+    const double bsf = sp.set().specs[2].fundamental_hz, cage = sp.set().cage_hz;
+    for (int n = 1; n <= 2; ++n) {
+      sp.line(n * bsf, 16);
+      sp.line(n * bsf + cage, 12);
+      sp.line(n * bsf - cage, 12);
+    }
+    sp.line(cage, 14);
+    const FaultEvidence e = sp.scores();
+    EXPECT_EQ(verdict(e), DiagnosisState::ball) << e.scores_db[0] << " " << e.scores_db[1] << " " << e.scores_db[2];
+  }
+}
+
+// The rotating race's comb (unbalance, looseness) is on every machine: it is nobody's evidence,
+// even where a fault family's harmonic falls on it.
+TEST(Classifier, ShaftHarmonicsDoNotMakeAFault) {
+  const MachineConfig m = cwru_drive_end();
+  Synthetic sp(m, m.shaft_speed_hz);
+  for (int k = 1; k <= 60; ++k) sp.line(k * m.shaft_speed_hz, 30);
+  const FaultEvidence e = sp.scores();
+  EXPECT_EQ(verdict(e), DiagnosisState::healthy) << e.scores_db[0] << " " << e.scores_db[1] << " " << e.scores_db[2];
+}
+
+// A floor and nothing else scores near zero for every hypothesis.
+TEST(Classifier, NoLinesNoFault) {
+  Synthetic sp(cwru_drive_end(), cwru_drive_end().shaft_speed_hz);
+  const FaultEvidence e = sp.scores();
+  for (double v : e.scores_db) EXPECT_LT(v, 1.0);
+  EXPECT_EQ(verdict(e), DiagnosisState::healthy);
+}
+
+// Every parameter of the score is the config's: a larger contrast weight lowers a score whose
+// rival shows, a larger line_noise_db lowers the evidence of every line.
+TEST(Classifier, ParametersComeFromTheConfig) {
+  const MachineConfig m = cwru_drive_end();
+  Synthetic sp(m, m.shaft_speed_hz);
+  const double bpfo = sp.set().specs[1].fundamental_hz, bpfi = sp.set().specs[0].fundamental_hz;
+  for (int n = 1; n <= 8; ++n) {
+    sp.line(n * bpfo, 26);
+    sp.line(n * bpfi, 12);
+  }
   ClassifierParams cp;
-  const auto s = fault_scores(f, cp, 0.1);
-  EXPECT_LT(s[0], cp.detect_db);
-  EXPECT_EQ(decide(s, cp).state, DiagnosisState::healthy);
+  const FaultEvidence base = sp.scores(cp);
+  EXPECT_GT(base.rival_db[1], 3.0);
+  cp.contrast_weight = 2.0;
+  EXPECT_NEAR(sp.scores(cp).scores_db[1], base.scores_db[1] - base.rival_db[1], 1e-9);
+  cp = ClassifierParams{};
+  cp.line_noise_db = 10.0;
+  EXPECT_NEAR(sp.scores(cp).pattern_db[1], base.pattern_db[1] - 6.0, 0.5);
 }
 
 TEST(Classifier, DecideThresholdAndConfidence) {

@@ -5,8 +5,11 @@
 // (HealthMonitor taught in on a healthy bearing with slippage, another seed than the test runs).
 // Diagnosis windows are 4 s long: the outer-race defect passes the load zone only f_o^c = 11 times
 // a second, and 1 s windows hold too few passages for its comb to stand out (docs/chain.md).
-// Those run on the model's exact IAS, as the paper's simulation did; GearboxThroughEncoder runs the
-// five cases as the daemon sees them: through a virtual encoder with edge jitter and eq. 40.
+// Table 1 runs on the model's exact IAS, as the paper's simulation did; the offline diagnosis runs
+// on the IAS with torsion-sim's default measurement noise (every measured IAS has a floor,
+// docs/model.md "Measurement noise"), over five seeds; GearboxThroughEncoder runs the five cases as
+// the daemon sees them: through a virtual encoder with edge jitter and eq. 40. On the exact IAS a
+// healthy planet bearing's compliance comb at n BPFI^c (docs/model.md) is judged against a baseline.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -29,6 +32,7 @@ namespace {
 
 constexpr double kSeconds = 1.0;           // Table 1 window
 constexpr double kDiagnosisSeconds = 4.0;  // diagnosis window
+constexpr double kMeasurementNoise = 0.005;  // rad/s rms: torsion-sim's default (eq. 40 quantisation)
 
 enum class Case { healthy, slip, inner, outer, ball };
 const char* name(Case c) {
@@ -117,7 +121,8 @@ std::string case_name(const ::testing::TestParamInfo<std::tuple<Case, std::uint6
 class GearboxCases : public ::testing::TestWithParam<std::tuple<Case, std::uint64_t>> {};
 
 // Table 1's shape holds: faults raise kurtosis after LP and MED raises it further; slippage alone
-// stays near Gaussian after LP and is not called a fault.
+// stays near Gaussian after LP. (No diagnosis here: on the exact IAS the healthy bearing's own
+// compliance comb stands on a numerical floor, so only a baseline can judge it; see below.)
 TEST_P(GearboxCases, Table1KurtosisOrdering) {
   const auto [c, seed] = GetParam();
   const WindowResult r = simulate_and_analyze(c, seed).r;
@@ -133,7 +138,6 @@ TEST_P(GearboxCases, Table1KurtosisOrdering) {
   }
   if (c == Case::slip) {
     EXPECT_LT(r.kurtosis_lp, 4.5);  // Table 1: 2.97 after LP
-    EXPECT_EQ(r.diagnosis.state, DiagnosisState::healthy);
   }
 }
 
@@ -170,9 +174,10 @@ const WindowResult& cached(Case c, std::uint64_t seed, Make make) {
   return it->second;
 }
 
-// One 4 s diagnosis window per (case, seed), shared by the offline and the monitor tests.
+// One 4 s diagnosis window per (case, seed) with the default measurement noise, shared by the
+// offline and the monitor tests.
 const WindowResult& diagnosis_window(Case c, std::uint64_t seed) {
-  return cached(c, seed, [&] { return simulate_and_analyze(c, seed, kDiagnosisSeconds).r; });
+  return cached(c, seed, [&] { return simulate_and_analyze(c, seed, kDiagnosisSeconds, kMeasurementNoise).r; });
 }
 
 // A monitor taught in on a healthy bearing with slippage (seeds 101..104: not the test seeds).
@@ -193,8 +198,8 @@ const HealthMonitor& taught_monitor() {
 
 class GearboxDiagnosis : public ::testing::TestWithParam<std::tuple<Case, std::uint64_t>> {};
 
-// Offline (torsion-analyze, no baseline): slippage is not a bearing defect (healthy); inner race,
-// outer race and ball are told apart by their own lines and sidebands.
+// Offline (torsion-analyze, no baseline): healthy and slippage (not a bearing defect) are healthy;
+// inner race, outer race and ball are told apart by their own lines and sidebands.
 TEST_P(GearboxDiagnosis, Offline) {
   const auto [c, seed] = GetParam();
   const WindowResult& r = diagnosis_window(c, seed);
@@ -203,9 +208,7 @@ TEST_P(GearboxDiagnosis, Offline) {
               r.diagnosis.scores_db[0], r.diagnosis.scores_db[1], r.diagnosis.scores_db[2]);
   ASSERT_EQ(r.flags & quality::kFatalFlags, 0u);
   EXPECT_EQ(r.diagnosis.state, expected(c));
-  if (c != Case::slip) {
-    EXPECT_GE(r.diagnosis.confidence, 0.5);
-  }
+  EXPECT_GE(r.diagnosis.confidence, 0.5);
 }
 
 // The monitor judges the same windows against its baseline.
@@ -221,16 +224,55 @@ TEST_P(GearboxDiagnosis, AgainstHealthyBaseline) {
   EXPECT_EQ(m.last_vote(), expected(c));
 }
 
-INSTANTIATE_TEST_SUITE_P(FourCases, GearboxDiagnosis,
-                         ::testing::Combine(::testing::Values(Case::slip, Case::inner, Case::outer, Case::ball),
-                                            ::testing::Values(1u, 2u, 3u)),
+INSTANTIATE_TEST_SUITE_P(FiveCases, GearboxDiagnosis,
+                         ::testing::Combine(::testing::Values(Case::healthy, Case::slip, Case::inner, Case::outer,
+                                                              Case::ball),
+                                            ::testing::Values(1u, 2u, 3u, 4u, 5u)),
                          case_name);
 
-// The paper's slip-free healthy case on the model's exact IAS is not a test: its squared envelope is a
-// handful of deterministic lines (gear mesh and the varying-compliance comb at n BPFI^c) 29-43 dB
-// above a numerical floor, which any line detector reads as an inner-race fault. A measured IAS
-// always has a noise floor (docs/model.md, "Measurement noise"); the cases below carry the
-// encoder's, and there the slip-free healthy case is healthy.
+// The paper's slip-free healthy case on the model's exact IAS: its squared envelope is a handful of
+// deterministic lines (gear mesh and the compliance comb at n BPFI^c, balls entering and leaving the
+// load zone: docs/model.md) far above a numerical floor, which an absolute threshold reads as an
+// inner-race fault. Against a baseline taught on the same healthy gearbox it is healthy. (On the
+// exact IAS the default spall's own BPFI^c comb scores below the healthy compliance comb, 17 against
+// 25 dB, so it does not stand out of that baseline either: docs/chain.md. With measurement noise the
+// monitor finds it: GearboxDiagnosis.AgainstHealthyBaseline.)
+TEST(GearboxExactIas, HealthyReadsHealthyAgainstItsBaseline) {
+  HealthMonitorParams p;
+  p.baseline_windows = 4;
+  p.hysteresis_windows = 1;
+  HealthMonitor m(p);
+  // Slip-free and noise-free, the healthy run is the same for every seed: teach in on consecutive
+  // windows of one run (a monitor's teach-in), then judge the next one and an inner-race spall.
+  model::GearboxConfig cfg;
+  model::GearboxSimulator sim(cfg, faults(Case::healthy), 1);
+  const double fs = sim.sample_rate_hz();
+  std::vector<model::CarrierSample> s(static_cast<std::size_t>(kDiagnosisSeconds * fs));
+  Chain chain(ChainParams{}, gearbox_machine(sim), s.size(), fs);
+  auto next_window = [&]() -> const WindowResult& {
+    sim.produce(s);
+    std::vector<float> x(s.size());
+    double mean = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      x[i] = static_cast<float>(s[i].speed_rad_s);
+      mean += s[i].speed_rad_s;
+    }
+    WindowContext ctx;
+    ctx.sample_rate_hz = fs;
+    ctx.speed_hz = mean / static_cast<double>(s.size()) / (2 * std::numbers::pi);
+    return chain.analyze(x, ctx);
+  };
+  for (int w = 0; w < 4; ++w) m.update(next_window());
+  ASSERT_FALSE(m.teaching());
+  const WindowResult& healthy = next_window();
+  EXPECT_EQ(healthy.diagnosis.state, DiagnosisState::inner_race) << "offline, the compliance comb reads as a fault";
+  m.update(healthy);
+  const auto thr = m.thresholds();
+  std::printf("  exact healthy against its baseline: %s; scores %.1f %.1f %.1f, thresholds %.1f %.1f %.1f\n",
+              to_string(m.last_vote()), healthy.diagnosis.scores_db[0], healthy.diagnosis.scores_db[1],
+              healthy.diagnosis.scores_db[2], thr[0], thr[1], thr[2]);
+  EXPECT_EQ(m.last_vote(), DiagnosisState::healthy);
+}
 
 namespace {
 

@@ -1,10 +1,14 @@
 // SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <complex>
 #include <limits>
 #include <numbers>
+#include <utility>
 #include <vector>
 
 #include "dsp/fft.hpp"
@@ -165,6 +169,199 @@ TEST(Kurtogram, BadInputGivesAStatus) {
   EXPECT_THROW(Kurtogram(64, 4), std::invalid_argument);
   EXPECT_THROW(Kurtogram(1 << 20, 13), std::invalid_argument);
   EXPECT_TRUE(kg.row_sk(99).empty());
+}
+
+// Antoni's (2016) negentropy <(v/<v>) ln(v/<v>)> in double with std::log.
+double naive_negentropy(const std::vector<double>& v) {
+  double mu = 0;
+  for (double x : v) mu += x;
+  mu /= static_cast<double>(v.size());
+  double acc = 0;
+  for (double x : v) acc += x > 0 ? (x / mu) * std::log(x / mu) : 0.0;
+  return acc / static_cast<double>(v.size());
+}
+
+TEST(Infogram, EveryBandMatchesANaiveNegentropy) {
+  const std::size_t n = 512;
+  const int levels = 3;
+  // Bare definition (no taper, full frame), then the edge taper rule on a zero-padded input: only
+  // the envelope samples over the untapered input count, the SES is of those, zero-padded to m.
+  for (const auto& [taper, len] : {std::pair{0.0, std::size_t{512}}, std::pair{1.0 / 32.0, std::size_t{480}}}) {
+    const auto full = impulsive_band(n, 0.3, 1);
+    const std::vector<float> x(full.begin(), full.begin() + static_cast<std::ptrdiff_t>(len));
+    Kurtogram kg(n, levels, taper);
+    // The oracle's window spectrum: mean removed, cosine-tapered, zero-padded to n.
+    double mu = 0;
+    for (float v : x) mu += v;
+    mu /= static_cast<double>(len);
+    const auto t = static_cast<std::size_t>(taper * static_cast<double>(len));
+    std::vector<std::complex<double>> frame(n, 0.0);
+    for (std::size_t i = 0; i < len; ++i) frame[i] = x[i] - mu;
+    for (std::size_t i = 0; i < t; ++i) {
+      const double w = 0.5 - 0.5 * std::cos(kPi * (static_cast<double>(i) + 0.5) / static_cast<double>(t));
+      frame[i] *= w;
+      frame[len - 1 - i] *= w;
+    }
+    const auto X = dft(frame, -1);
+    std::vector<std::vector<double>> sk_rows;
+    ASSERT_EQ(kg.compute(x).status, Status::kOk);
+    for (int r = 0; r < kg.rows(); ++r) sk_rows.emplace_back(kg.row_sk(r).begin(), kg.row_sk(r).end());
+    for (BandCriterion c : {BandCriterion::kSpectralNegentropy, BandCriterion::kTimeNegentropy, BandCriterion::kAverageNegentropy}) {
+      KurtogramParams p{levels, 0.0, 0.5, c};
+      const BandChoice best = kg.compute(x, p);
+      ASSERT_EQ(best.status, Status::kOk);
+      EXPECT_EQ(best.criterion, c);
+      EXPECT_EQ(kg.last_criterion(), c);
+      double max_ref = -1e9;
+      for (int r = 0; r < kg.rows(); ++r) {
+        // SK is computed (and identical) whatever the criterion.
+        EXPECT_EQ(std::vector<double>(kg.row_sk(r).begin(), kg.row_sk(r).end()), sk_rows[static_cast<std::size_t>(r)]);
+        const auto value = kg.row_value(r);
+        const std::size_t bands = value.size();
+        std::vector<std::size_t> edges(bands + 1);
+        std::size_t widest = 0;
+        for (std::size_t b = 0; b <= bands; ++b) edges[b] = static_cast<std::size_t>(std::llround(static_cast<double>(b) * (n / 2) / static_cast<double>(bands)));
+        for (std::size_t b = 0; b < bands; ++b) widest = std::max(widest, edges[b + 1] - edges[b]);
+        const std::size_t m = good_fft_size(widest);
+        const double per_sample = static_cast<double>(m) / static_cast<double>(n);
+        const std::size_t first = std::min(m - 1, static_cast<std::size_t>(std::ceil(per_sample * static_cast<double>(t))));
+        const std::size_t end = std::clamp<std::size_t>(static_cast<std::size_t>(std::floor(per_sample * static_cast<double>(len - t))), first + 1, m);
+        for (std::size_t b = 0; b < bands; ++b) {
+          std::vector<std::complex<double>> band(m, 0.0);
+          for (std::size_t k = edges[b]; k < edges[b + 1]; ++k) band[k - edges[b]] = X[k];
+          const auto env = dft(band, +1);
+          std::vector<double> e(end - first);
+          double e_mean = 0;
+          for (std::size_t i = first; i < end; ++i) e_mean += e[i - first] = std::norm(env[i]);
+          e_mean /= static_cast<double>(e.size());
+          std::vector<std::complex<double>> centred(m, 0.0);
+          for (std::size_t i = 0; i < e.size(); ++i) centred[i] = e[i] - e_mean;
+          const auto ses = dft(centred, -1);
+          std::vector<double> E(m / 2);
+          for (std::size_t k = 1; k <= m / 2; ++k) E[k - 1] = std::norm(ses[k]);
+          const double time_ni = naive_negentropy(e);
+          const double spec_ni = naive_negentropy(E);
+          const double ref = c == BandCriterion::kTimeNegentropy ? time_ni
+                             : c == BandCriterion::kSpectralNegentropy ? spec_ni
+                                                                        : 0.5 * (time_ni + spec_ni);
+          EXPECT_NEAR(value[b], ref, 1e-4 * (1 + std::fabs(ref))) << to_string(c) << " taper " << taper << " row " << r << " band " << b;
+          max_ref = std::max(max_ref, ref);
+        }
+      }
+      EXPECT_NEAR(best.value, max_ref, 1e-4 * (1 + max_ref)) << to_string(c);
+    }
+  }
+}
+
+// The motivating failure: a fault's impulse train (repetition ~99 Hz at 12 kHz) rings a resonance
+// at fs/4; ONE much larger impulse (an EMI spike, a knock) rings another at fs/8. The kurtogram
+// picks the spike's band - the single event is the most impulsive thing in the window - and
+// demodulating there would hide the fault. The envelope-spectrum negentropy asks for REPETITIVE
+// transients (lines in the squared-envelope spectrum) and picks the train's band.
+TEST(Infogram, SpectralNegentropyIgnoresAnIsolatedSpikeThatWinsTheKurtogram) {
+  const double fs = 12000.0;
+  const std::size_t n = std::size_t{1} << 17;
+  const std::size_t period = 121;  // 99.2 Hz
+  const auto train = testing::impulse_train_through_resonance(n, period, 50, 0.25, 0.02, 1.0);
+  const auto spike = testing::impulse_train_through_resonance(n, n, 40000, 0.125, 0.02, 1.0);  // one impulse
+  double train_peak = 0, spike_peak = 0;
+  for (double v : train) train_peak = std::max(train_peak, std::fabs(v));
+  for (double v : spike) spike_peak = std::max(spike_peak, std::fabs(v));
+  const double gain = 10.0 * train_peak / spike_peak;  // the spike peaks at 10x the train
+  const auto noise = testing::gaussian_noise(n, 0.3, 7);
+  std::vector<float> x(n);
+  for (std::size_t i = 0; i < n; ++i) x[i] = static_cast<float>(train[i] + gain * spike[i]) + noise[i];
+  EXPECT_NEAR(fs / static_cast<double>(period), 99.2, 0.05);
+
+  Kurtogram kg(n, 7);
+  const BandChoice sk = kg.compute(x);
+  ASSERT_EQ(sk.status, Status::kOk);
+  EXPECT_LE(sk.band.low, 0.125);  // the spike's band (observed [0.1146, 0.1250], SK 429) ...
+  EXPECT_GE(sk.band.high, 0.125);
+  EXPECT_LT(sk.band.high, 0.25);  // ... not the train's
+  EXPECT_GT(sk.spectral_kurtosis, 50.0);
+
+  KurtogramParams p;
+  p.criterion = BandCriterion::kSpectralNegentropy;
+  const BandChoice ne = kg.compute(x, p);
+  ASSERT_EQ(ne.status, Status::kOk);
+  EXPECT_LE(ne.band.low, 0.25);  // the train's band (observed [0.2396, 0.2500], dI_E 4.09) ...
+  EXPECT_GE(ne.band.high, 0.25);
+  EXPECT_GT(ne.band.low, 0.125);  // ... not the spike's
+  EXPECT_GT(ne.value, 2.0);
+  EXPECT_LT(ne.spectral_kurtosis, 1.0);  // where SK sees nothing (-0.77: a dense train is sub-Gaussian)
+  // The spike's band, on the same map: one transient's envelope spectrum is smooth and spread, so
+  // its dI_E is lower than noise's.
+  for (int r = 0; r < kg.rows(); ++r) {
+    if (std::fabs(kg.row_level(r) - sk.level) > 1e-9) continue;
+    const auto v = kg.row_value(r);
+    const auto b = static_cast<std::size_t>(std::llround(sk.band.low / (0.5 / static_cast<double>(v.size()))));
+    EXPECT_LT(v[b], 0.25) << "dI_E of the spike's band";  // 0.018: below even Gaussian noise's 0.42
+  }
+  // The time-domain negentropy of the squared envelope is, like SK, a measure of impulsiveness:
+  // it is fooled too. (The average of the two picks the train's band here - [1/6, 1/3] - but the
+  // spike's once it is 20x the train: only the spectral criterion is robust to it.)
+  p.criterion = BandCriterion::kTimeNegentropy;
+  const BandChoice te = kg.compute(x, p);
+  ASSERT_EQ(te.status, Status::kOk);
+  EXPECT_LE(te.band.low, 0.125);
+  EXPECT_GE(te.band.high, 0.125);
+}
+
+TEST(Infogram, GaussianNoiseNegentropiesSitAtTheirGaussianValue) {
+  // For Gaussian noise SE/<SE> and E_k/<E> are unit-exponential: E[x ln x] = 1 - gamma.
+  constexpr double kGaussian = 1.0 - 0.5772156649015329;
+  const std::size_t n = 65536;
+  const auto x = testing::gaussian_noise(n, 1.0, 9);
+  Kurtogram kg(n, 7);
+  for (BandCriterion c : {BandCriterion::kSpectralNegentropy, BandCriterion::kTimeNegentropy, BandCriterion::kAverageNegentropy}) {
+    KurtogramParams p;
+    p.criterion = c;
+    const BandChoice b = kg.compute(x, p);
+    ASSERT_EQ(b.status, Status::kOk);
+    EXPECT_NEAR(kg.row_value(0)[0], kGaussian, 0.03) << to_string(c);  // observed 0.425 .. 0.438
+    // The largest over the 444 bands (finest levels: fewest samples, widest scatter): observed
+    // 0.48 .. 0.56 over seeds 9..13, against 1.6 .. 4.1 for the fault train above.
+    EXPECT_LT(b.value, 0.7) << to_string(c);
+    for (int r = 0; r < kg.rows(); ++r)
+      for (double v : kg.row_value(r)) EXPECT_GT(v, 0.2) << to_string(c);  // observed >= 0.27
+  }
+}
+
+TEST(Infogram, DefaultCriterionIsTheKurtogram) {
+  const std::size_t n = 4096;
+  const auto x = impulsive_band(n, 0.3, 5);
+  Kurtogram kg(n, 5);
+  EXPECT_EQ(KurtogramParams{}.criterion, BandCriterion::kSpectralKurtosis);
+  const BandChoice b = kg.compute(x);
+  ASSERT_EQ(b.status, Status::kOk);
+  EXPECT_EQ(b.criterion, BandCriterion::kSpectralKurtosis);
+  EXPECT_EQ(kg.last_criterion(), BandCriterion::kSpectralKurtosis);
+  EXPECT_EQ(b.value, b.spectral_kurtosis);
+  for (int r = 0; r < kg.rows(); ++r) {
+    const auto sk = kg.row_sk(r);
+    const auto v = kg.row_value(r);
+    ASSERT_EQ(sk.size(), v.size());
+    for (std::size_t i = 0; i < sk.size(); ++i) EXPECT_EQ(std::bit_cast<std::uint64_t>(sk[i]), std::bit_cast<std::uint64_t>(v[i]));
+  }
+  EXPECT_EQ(kg.band_kurtosis(x, Band{0.2, 0.4}).value, kg.band_kurtosis(x, Band{0.2, 0.4}).spectral_kurtosis);
+  // Levels above the one asked for are NaN in both maps.
+  KurtogramParams shallow;
+  shallow.max_level = 2;
+  shallow.criterion = BandCriterion::kAverageNegentropy;
+  ASSERT_EQ(kg.compute(x, shallow).status, Status::kOk);
+  EXPECT_TRUE(std::isnan(kg.row_value(kg.rows() - 1)[0]));
+  EXPECT_TRUE(std::isnan(kg.row_sk(kg.rows() - 1)[0]));
+  EXPECT_TRUE(std::isfinite(kg.row_value(0)[0]));
+  // A criterion outside the enum is a bad argument, not UB.
+  KurtogramParams bad;
+  bad.criterion = static_cast<BandCriterion>(42);
+  EXPECT_EQ(kg.compute(x, bad).status, Status::kBadArgument);
+  EXPECT_TRUE(kg.row_value(99).empty());
+  EXPECT_STREQ(to_string(BandCriterion::kSpectralKurtosis), "spectral_kurtosis");
+  EXPECT_STREQ(to_string(BandCriterion::kSpectralNegentropy), "spectral_negentropy");
+  EXPECT_STREQ(to_string(BandCriterion::kTimeNegentropy), "time_negentropy");
+  EXPECT_STREQ(to_string(BandCriterion::kAverageNegentropy), "average_negentropy");
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // The per-window calls of every dsp object allocate nothing once the object is built: counted
-// through a replaced global operator new in this test binary.
+// through a replaced global operator new in this test binary. (Kurtogram: every criterion;
+// CepstrumWhitening: full, padded and liftered.)
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -8,6 +9,7 @@
 #include <new>
 #include <vector>
 
+#include "dsp/cepstrum_whitening.hpp"
 #include "dsp/envelope.hpp"
 #include "dsp/kurtogram.hpp"
 #include "dsp/linear_prediction.hpp"
@@ -56,7 +58,11 @@ TEST(NoAllocation, HotPathCallsAllocateNothing) {
   Kurtogram kg(n, 6);
   Envelope env(n);
   Spectrum spec(n, WindowType::kHann);
-  std::vector<float> e(n), y(n), ses(env.bins()), sq(n), amp(spec.bins());
+  CepstrumWhitening cpw(n);
+  CepstrumWhiteningParams liftered_params;
+  liftered_params.lifter = 32;
+  CepstrumWhitening liftered(n, liftered_params);
+  std::vector<float> e(n), y(n), ses(env.bins()), sq(n), amp(spec.bins()), w(n);
   std::vector<std::complex<float>> z(n);
   ArFitParams autop;
   autop.auto_order = true;
@@ -71,6 +77,10 @@ TEST(NoAllocation, HotPathCallsAllocateNothing) {
   ArFitParams burg20 = fixed20;
   burg20.method = ArMethod::kBurg;
   std::size_t written = 0;
+  KurtogramParams infogram;
+  infogram.criterion = BandCriterion::kAverageNegentropy;  // computes both negentropies
+  KurtogramParams spectral_negentropy;
+  spectral_negentropy.criterion = BandCriterion::kSpectralNegentropy;
 
   const long before = g_allocations.load();
   Status st = fitter.fit(x, fixed20, model);
@@ -83,6 +93,11 @@ TEST(NoAllocation, HotPathCallsAllocateNothing) {
   st = med.apply(lp, y, written);
   const BandChoice b = kg.compute(std::span<const float>(y.data(), written));
   const BandChoice fixed = kg.band_kurtosis(std::span<const float>(y.data(), written), Band{0.2, 0.4});
+  const BandChoice info = kg.compute(std::span<const float>(y.data(), written), infogram);
+  const BandChoice info_spec = kg.compute(std::span<const float>(y.data(), written), spectral_negentropy);
+  const Status cpw_full = cpw.apply(x, w);
+  const Status cpw_short = cpw.apply(std::span<const float>(x.data(), n - 100), w);  // zero-padded
+  const Status cpw_liftered = liftered.apply(x, w);
   st = env.squared_envelope_spectrum(std::span<const float>(y.data(), written), ses, b.band, sq);
   st = env.analytic(x, z);
   st = spec.amplitude(x, amp);
@@ -96,6 +111,11 @@ TEST(NoAllocation, HotPathCallsAllocateNothing) {
   EXPECT_EQ(r2.status, Status::kOk);
   EXPECT_EQ(b.status, Status::kOk);
   EXPECT_EQ(fixed.status, Status::kOk);
+  EXPECT_EQ(info.status, Status::kOk);
+  EXPECT_EQ(info_spec.status, Status::kOk);
+  EXPECT_EQ(cpw_full, Status::kOk);
+  EXPECT_EQ(cpw_short, Status::kOk);
+  EXPECT_EQ(cpw_liftered, Status::kOk);
   EXPECT_EQ(m.status, Status::kOk);
 }
 

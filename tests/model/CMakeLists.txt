@@ -7,3 +7,5 @@ torsion_add_gtest(test_gearbox_simulator SOURCES test_gearbox_simulator.cpp
 torsion_add_gtest(test_model_faults SOURCES test_model_faults.cpp
                   LIBS torsion::model PkgConfig::FFTW3 TIMEOUT 300)
 torsion_add_gtest(test_model_encoder SOURCES test_model_encoder.cpp LIBS torsion::model torsion::encoder)
+torsion_add_gtest(test_healthy_bpfi_lines SOURCES test_healthy_bpfi_lines.cpp
+                  LIBS torsion::model PkgConfig::FFTW3 TIMEOUT 300)

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <matio.h>
@@ -119,10 +120,147 @@ TEST_F(SignalFiles, RawFloat32) {
     f.write(reinterpret_cast<const char*>(x.data()), 12);
   }
   EXPECT_EQ(read_signal(path("a.f32").string()).samples, x);
-  std::ofstream(path("b.f32"), std::ios::binary) << "abcde";
-  EXPECT_THROW(read_signal(path("b.f32").string()), SignalError);
+  EXPECT_FALSE(read_signal(path("a.f32").string()).truncated);
+  std::ofstream(path("b.f32"), std::ios::binary) << "abcde";  // one sample and a byte: cut short
+  const Signal b = read_signal(path("b.f32").string());
+  EXPECT_EQ(b.samples.size(), 1u);
+  EXPECT_TRUE(b.truncated);
   std::ofstream(path("c.raw"), std::ios::binary);
   EXPECT_THROW(read_signal(path("c.raw").string()), SignalError);
+  std::ofstream(path("d.raw"), std::ios::binary) << "abc";  // less than one sample
+  EXPECT_THROW(read_signal(path("d.raw").string()), SignalError);
+}
+
+// Files cut short (a copy interrupted, a recorder killed): what remains is read, whole frames
+// only, and Signal::truncated says so.
+namespace {
+fs::path cut_copy(const fs::path& from, const fs::path& to, std::uintmax_t bytes_off) {
+  fs::copy_file(from, to, fs::copy_options::overwrite_existing);
+  fs::resize_file(to, fs::file_size(from) - bytes_off);
+  return to;
+}
+}  // namespace
+
+TEST_F(SignalFiles, RawFloat32CutMidSample) {
+  std::vector<float> x(250);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = 0.5f * static_cast<float>(i);
+  {
+    std::ofstream f(path("a.f32"), std::ios::binary);
+    f.write(reinterpret_cast<const char*>(x.data()), static_cast<std::streamsize>(x.size() * 4));
+    f.write("\x01\x02", 2);  // 4 n + 2 bytes
+  }
+  ASSERT_EQ(fs::file_size(path("a.f32")), 4u * 250u + 2u);
+  const Signal s = read_signal(path("a.f32").string());
+  EXPECT_TRUE(s.truncated);
+  EXPECT_EQ(s.samples, x);
+}
+
+TEST_F(SignalFiles, TruncatedWavReadsWhatRemains) {
+  std::vector<float> mono(1000), stereo;
+  for (std::size_t i = 0; i < mono.size(); ++i) {
+    mono[i] = 0.001f * static_cast<float>(i);
+    stereo.push_back(mono[i]);
+    stereo.push_back(-mono[i]);
+  }
+  wav(path("mono.wav"), mono, 1, 48000);
+  wav(path("stereo.wav"), stereo, 2, 48000);
+  const Signal whole = read_signal(path("mono.wav").string());
+  EXPECT_FALSE(whole.truncated);
+  EXPECT_EQ(whole.samples.size(), 1000u);
+  EXPECT_FALSE(read_signal(path("stereo.wav").string()).truncated);
+
+  // 10 bytes off 4000 of float data: 997 whole samples remain.
+  const Signal cut = read_signal(cut_copy(path("mono.wav"), path("cut.wav"), 10).string());
+  EXPECT_TRUE(cut.truncated);
+  ASSERT_EQ(cut.samples.size(), 997u);
+  EXPECT_EQ(cut.samples, std::vector<float>(mono.begin(), mono.begin() + 997));
+  EXPECT_DOUBLE_EQ(cut.sample_rate_hz, 48000.0);
+  // On a frame boundary: 2 samples off.
+  const Signal cut8 = read_signal(cut_copy(path("mono.wav"), path("cut8.wav"), 8).string());
+  EXPECT_TRUE(cut8.truncated);
+  EXPECT_EQ(cut8.samples.size(), 998u);
+  // Stereo: 12 bytes off 8000, 998.5 frames: 998.
+  ReadOptions right;
+  right.channel = 1;
+  const Signal cs = read_signal(cut_copy(path("stereo.wav"), path("cuts.wav"), 12).string(), right);
+  EXPECT_TRUE(cs.truncated);
+  ASSERT_EQ(cs.samples.size(), 998u);
+  EXPECT_FLOAT_EQ(cs.samples[997], -mono[997]);
+}
+
+TEST_F(SignalFiles, TruncatedPcmWavAndFlac) {
+  std::vector<float> x(20000);
+  for (std::size_t i = 0; i < x.size(); ++i)
+    x[i] = 0.5f * static_cast<float>(std::sin(0.05 * static_cast<double>(i)));
+  for (int format : {SF_FORMAT_WAV | SF_FORMAT_PCM_16, SF_FORMAT_FLAC | SF_FORMAT_PCM_16}) {
+    const fs::path p = path((format & SF_FORMAT_TYPEMASK) == SF_FORMAT_FLAC ? "a.flac" : "a.wav");
+    SF_INFO info{};
+    info.samplerate = 12000;
+    info.channels = 1;
+    info.format = format;
+    SNDFILE* f = sf_open(p.c_str(), SFM_WRITE, &info);
+    ASSERT_NE(f, nullptr) << sf_strerror(nullptr);
+    const auto frames = static_cast<sf_count_t>(x.size());
+    ASSERT_EQ(sf_writef_float(f, x.data(), frames), frames);
+    sf_close(f);
+    const Signal whole = read_signal(p.string());
+    EXPECT_FALSE(whole.truncated) << p;
+    EXPECT_EQ(whole.samples.size(), x.size()) << p;
+    const std::uintmax_t half = fs::file_size(p) / 2;
+    const Signal cut = read_signal(cut_copy(p, path("cut" + p.extension().string()), half).string());
+    EXPECT_TRUE(cut.truncated) << p;
+    EXPECT_GT(cut.samples.size(), 0u) << p;
+    EXPECT_LT(cut.samples.size(), x.size()) << p;
+    if ((format & SF_FORMAT_TYPEMASK) == SF_FORMAT_WAV) {
+      EXPECT_EQ(cut.samples.size(), (x.size() * 2 - half) / 2) << p;  // PCM16: 2 bytes a sample
+    }
+    for (std::size_t i = 0; i < cut.samples.size(); i += 997)
+      EXPECT_NEAR(cut.samples[i], x[i], 1e-4) << p << " " << i;
+  }
+}
+
+// matio reads a cut variable without complaint (zeros, or whatever its buffer held): the reader
+// checks the file's layout, refuses a cut signal variable and reads an intact one.
+TEST_F(SignalFiles, TruncatedMat) {
+  for (auto compression : {MAT_COMPRESSION_NONE, MAT_COMPRESSION_ZLIB}) {
+    SCOPED_TRACE(compression == MAT_COMPRESSION_NONE ? "plain" : "zlib");
+    const fs::path p = path("normal_0_97.mat");
+    fs::remove(p);
+    {
+      mat_t* mat = Mat_CreateVer(p.c_str(), nullptr, MAT_FT_MAT5);
+      ASSERT_NE(mat, nullptr);
+      const auto de = ramp(1000, 1.0);
+      size_t dims[2] = {de.size(), 1};
+      for (const auto& [name, values] : {std::pair<const char*, std::vector<double>>{"X097_DE_time", de},
+                                         std::pair<const char*, std::vector<double>>{"X097RPM", {1796.0}}}) {
+        dims[0] = values.size();
+        matvar_t* m =
+            Mat_VarCreate(name, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, const_cast<double*>(values.data()), 0);
+        ASSERT_EQ(Mat_VarWrite(mat, m, compression), 0);
+        Mat_VarFree(m);
+      }
+      Mat_Close(mat);
+    }
+    const Signal whole = read_signal(p.string());
+    EXPECT_FALSE(whole.truncated);
+    EXPECT_NEAR(whole.shaft_speed_hz_hint, 1796.0 / 60.0, 1e-9);
+
+    // The last byte off: the RPM variable is cut, the signal intact.
+    const Signal rpm_cut = read_signal(cut_copy(p, path("rpm_cut_97.mat"), 1).string());
+    EXPECT_TRUE(rpm_cut.truncated);
+    EXPECT_EQ(rpm_cut.samples, whole.samples);
+    EXPECT_EQ(rpm_cut.shaft_speed_hz_hint, 0.0);  // not read from a cut variable
+
+    // Into the signal's data: refused, naming the file and saying why.
+    const fs::path deep = cut_copy(p, path("deep_cut_97.mat"), 3000);
+    try {
+      const Signal s = read_signal(deep.string());
+      ADD_FAILURE() << "read " << s.samples.size() << " samples of a cut variable";
+    } catch (const SignalError& e) {
+      EXPECT_NE(std::string(e.what()).find(deep.string()), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST_F(SignalFiles, MissingAndUnreadableFiles) {

@@ -43,15 +43,26 @@ ordered_json machine_json(const diag::MachineConfig& m) {
 
 ordered_json params_json(const diag::ChainParams& p) {
   auto fit = [](diag::FitMode f) { return f == diag::FitMode::per_window ? "per_window" : "baseline"; };
-  const char* sel = p.band.selection == diag::BandSelection::kurtogram ? "kurtogram"
-                    : p.band.selection == diag::BandSelection::fixed   ? "fixed"
-                                                                        : "none";
+  const char* sel = "none";
+  switch (p.band.selection) {
+    case diag::BandSelection::kurtogram: sel = "kurtogram"; break;
+    case diag::BandSelection::infogram: sel = "infogram"; break;
+    case diag::BandSelection::infogram_average: sel = "infogram_average"; break;
+    case diag::BandSelection::fixed: sel = "fixed"; break;
+    case diag::BandSelection::none: break;
+  }
   ordered_json j;
+  j["conditioning"] = {{"enabled", p.conditioning.enabled}, {"outlier_factor", p.conditioning.outlier_factor},
+                       {"max_outlier_run", p.conditioning.max_outlier_run},
+                       {"min_dropout_run", p.conditioning.min_dropout_run},
+                       {"max_dropout_run", p.conditioning.max_dropout_run}};
+  j["whitening"] = p.whitening == diag::Whitening::cepstrum ? "cepstrum" : "lp";
   j["lp"] = {{"enabled", p.lp.enabled}, {"order", p.lp.order}, {"auto_order", p.lp.auto_order},
              {"min_order", p.lp.min_order}, {"max_order", p.lp.max_order}, {"order_step", p.lp.order_step},
              {"method", p.lp.method == diag::LpMethod::burg ? "burg" : "yule_walker"}, {"fit", fit(p.lp.fit)}};
   j["med"] = {{"enabled", p.med.enabled}, {"filter_length", p.med.filter_length},
-              {"max_iterations", p.med.max_iterations}, {"tolerance", p.med.tolerance}, {"fit", fit(p.med.fit)}};
+              {"max_iterations", p.med.max_iterations}, {"tolerance", p.med.tolerance}, {"fit", fit(p.med.fit)},
+              {"max_event_share", p.med.max_event_share}};
   j["band"] = {{"selection", sel}, {"max_level", p.band.max_level},
                {"min_bandwidth_factor", p.band.min_bandwidth_factor}, {"low_hz", p.band.low_hz},
                {"high_hz", p.band.high_hz}, {"min_low_hz", p.band.min_low_hz}};
@@ -59,8 +70,11 @@ ordered_json params_json(const diag::ChainParams& p) {
                    {"slip_tolerance", p.families.slip_tolerance},
                    {"floor_halfwidth_fraction", p.families.floor_halfwidth_fraction},
                    {"snr_clip_db", p.families.snr_clip_db}};
-  j["classifier"] = {{"detect_db", p.classifier.detect_db}, {"sideband_weight", p.classifier.sideband_weight},
-                     {"confidence_scale_db", p.classifier.confidence_scale_db}};
+  const auto& c = p.classifier;
+  j["classifier"] = {{"detect_db", c.detect_db},           {"sideband_weight", c.sideband_weight},
+                     {"modulation_weight", c.modulation_weight}, {"contrast_weight", c.contrast_weight},
+                     {"line_noise_db", c.line_noise_db},   {"harmonic_decay", c.harmonic_decay},
+                     {"coincidence_bins", c.coincidence_bins}, {"confidence_scale_db", c.confidence_scale_db}};
   return j;
 }
 
@@ -98,12 +112,14 @@ ordered_json result_json(const diag::WindowResult& r, const diag::Chain& chain) 
     fams.push_back(fj);
   }
   j["families"] = fams;
+  auto per_kind = [](const std::array<double, diag::kFaultKinds>& v) {
+    return nlohmann::ordered_json{{"inner_race", v[0]}, {"outer_race", v[1]}, {"ball", v[2]}};
+  };
   j["diagnosis"] = {{"state", diag::to_string(r.diagnosis.state)},
                     {"confidence", r.diagnosis.confidence},
-                    {"scores_db",
-                     {{"inner_race", r.diagnosis.scores_db[0]},
-                      {"outer_race", r.diagnosis.scores_db[1]},
-                      {"ball", r.diagnosis.scores_db[2]}}}};
+                    {"scores_db", per_kind(r.diagnosis.scores_db)},
+                    {"pattern_db", per_kind(r.diagnosis.pattern_db)},
+                    {"rival_db", per_kind(r.diagnosis.rival_db)}};
   j["times_s"] = {{"checks", r.times.checks_s}, {"lp", r.times.lp_s},           {"med", r.times.med_s},
                   {"band", r.times.band_s},     {"envelope", r.times.envelope_s}, {"families", r.times.families_s},
                   {"spectra", r.times.spectra_s}, {"total", r.times.total_s}};
