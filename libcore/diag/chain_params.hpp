@@ -64,9 +64,9 @@ struct MedChainParams {
   int max_iterations = 30;
   double tolerance = 1e-4;
   FitMode fit = FitMode::per_window;
-  // An output whose largest event (+- filter_length samples) carries more than this share of the 4th
-  // moment has locked onto
-  // one event, not a fault's train of impulses: MED is set aside (med_failed), LP's residual goes on.
+  // An output whose largest event (+- filter_length samples) carries more than this share of the
+  // 4th moment has locked onto one event, not a fault's train of impulses: MED is set aside
+  // (med_failed) and the pre-whitened window goes on.
   double max_event_share = 0.5;
 };
 

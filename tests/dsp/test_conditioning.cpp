@@ -22,26 +22,9 @@
 #include "dsp/statistics.hpp"
 #include "test_signals.hpp"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}
+#include "../support/allocation_counter.hpp"
 
-// Counts allocations in this binary (the per-window call must make none).
-// GCC flags free() in a replaced operator delete as mismatched; it is the matching pair here.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-#pragma GCC diagnostic pop
+using torsion::testing::allocations;
 
 namespace torsion::dsp {
 namespace {
@@ -207,6 +190,29 @@ TEST(Conditioning, SpikeAtTheWindowEdgeIsHeld) {
   EXPECT_FLOAT_EQ(r.out[0], x[2]);   // no left neighbour: the right one held
   EXPECT_FLOAT_EQ(r.out[1], x[2]);
   EXPECT_FLOAT_EQ(x[1], clean0);
+}
+
+// The chain blanks its whitened residual over what was rewritten: the spans name exactly that.
+TEST(Conditioning, RepairedSpansNameWhatWasRewritten) {
+  Conditioner c(kWindow);
+  auto x = faulty(kWindow, 10);
+  const std::size_t spike = 50 + 397 * 80 + 300;
+  x[spike] = 5.0f * peak_abs(x);
+  std::fill(x.begin() + 40000, x.begin() + 40200, 0.0f);
+  const Conditioned r = condition(c, x);
+  const auto spans = c.repaired_spans();
+  ASSERT_EQ(spans.size(), 2u);
+  EXPECT_EQ(spans[0].begin, spike - 1);  // the spike with one neighbour each side
+  EXPECT_EQ(spans[0].end, spike + 2);
+  EXPECT_EQ(spans[1].begin, 40000u);
+  EXPECT_EQ(spans[1].end, 40200u);
+  EXPECT_FALSE(c.spans_truncated());
+  std::size_t rewritten = 0;
+  for (const auto& sp : spans) rewritten += sp.end - sp.begin;
+  EXPECT_EQ(rewritten, r.report.repaired);
+  const Conditioned again = condition(c, faulty(kWindow, 10));  // a clean window clears them
+  EXPECT_TRUE(c.repaired_spans().empty());
+  EXPECT_EQ(again.report.repaired, 0u);
 }
 
 // A single large impact rings: it stands above the threshold but is not isolated.
@@ -588,13 +594,13 @@ TEST(Conditioning, ConditionAllocatesNothing) {
   x[30000] = 5.0f * peak_abs(x);
   std::fill(x.begin() + 1000, x.begin() + 1200, 0.0f);
   std::vector<float> out(kWindow);
-  const long before = g_allocations.load();
+  const long before = allocations();
   const ConditioningReport r = c.condition(x, out);
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(allocations() - before, 0);
   EXPECT_EQ(r.outliers, 1u);  // every stage ran
   EXPECT_EQ(r.dropout_runs, 1u);
   std::vector<float> probe(10);  // the counter counts
-  EXPECT_GT(g_allocations.load() - before, 0);
+  EXPECT_GT(allocations() - before, 0);
 }
 
 // Time of one call on a daemon window (printed, not asserted).

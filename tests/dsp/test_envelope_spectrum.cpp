@@ -17,16 +17,7 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-std::vector<std::complex<double>> dft(const std::vector<std::complex<double>>& x, int sign) {
-  const std::size_t n = x.size();
-  std::vector<std::complex<double>> out(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    std::complex<double> acc = 0;
-    for (std::size_t t = 0; t < n; ++t) acc += x[t] * std::polar(1.0, sign * 2 * kPi * static_cast<double>((k * t) % n) / static_cast<double>(n));
-    out[k] = acc;
-  }
-  return out;
-}
+using testing::dft;
 
 // Oracle: the textbook analytic signal (Marple 1999): DFT, one-sided weights, band mask, IDFT.
 std::vector<std::complex<double>> naive_analytic(const std::vector<float>& x, Band band) {

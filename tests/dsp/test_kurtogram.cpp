@@ -20,16 +20,7 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-std::vector<std::complex<double>> dft(const std::vector<std::complex<double>>& x, int sign) {
-  const std::size_t n = x.size();
-  std::vector<std::complex<double>> out(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    std::complex<double> acc = 0;
-    for (std::size_t t = 0; t < n; ++t) acc += x[t] * std::polar(1.0, sign * 2 * kPi * static_cast<double>((k * t) % n) / static_cast<double>(n));
-    out[k] = acc;
-  }
-  return out;
-}
+using testing::dft;
 
 double naive_sk(const std::vector<std::complex<double>>& c) {
   double m2 = 0, m4 = 0;

@@ -18,30 +18,18 @@
 #include "dsp/statistics.hpp"
 #include "test_signals.hpp"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}
+#include "../support/allocation_counter.hpp"
 
-// GCC flags free() in a replaced operator delete as mismatched; it is the matching pair here.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
+using torsion::testing::allocations;
 
 namespace torsion::dsp {
 namespace {
 
 TEST(NoAllocation, TheCounterCounts) {
-  const long before = g_allocations.load();
+  const long before = allocations();
   std::vector<float> v(1000, 1.0f);
   const Moments m = moments(v);
-  EXPECT_GT(g_allocations.load() - before, 0);
+  EXPECT_GT(allocations() - before, 0);
   EXPECT_EQ(m.status, Status::kConstant);
 }
 
@@ -82,7 +70,7 @@ TEST(NoAllocation, HotPathCallsAllocateNothing) {
   KurtogramParams spectral_negentropy;
   spectral_negentropy.criterion = BandCriterion::kSpectralNegentropy;
 
-  const long before = g_allocations.load();
+  const long before = allocations();
   Status st = fitter.fit(x, fixed20, model);
   st = fitter.fit(x, autop, model);
   st = fitter.fit(x, burg20, model);
@@ -103,7 +91,7 @@ TEST(NoAllocation, HotPathCallsAllocateNothing) {
   st = spec.amplitude(x, amp);
   st = spec.power(std::span<const float>(x.data(), n - 100), amp);  // shorter input: taper recomputed
   const Moments m = moments(x);
-  const long after = g_allocations.load();
+  const long after = allocations();
 
   EXPECT_EQ(after - before, 0);
   EXPECT_EQ(st, Status::kOk);

@@ -3,6 +3,7 @@
 // Deterministic test signals for the dsp suites.
 
 #include <cmath>
+#include <complex>
 #include <cstddef>
 #include <cstdint>
 #include <numbers>
@@ -10,6 +11,21 @@
 #include <vector>
 
 namespace torsion::dsp::testing {
+
+// The textbook DFT, O(n^2), as the reference FFT-based code is checked against:
+// X_k = sum_t x_t e^(sign 2 pi i k t / n).
+inline std::vector<std::complex<double>> dft(const std::vector<std::complex<double>>& x, int sign) {
+  const std::size_t n = x.size();
+  std::vector<std::complex<double>> out(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    std::complex<double> acc = 0;
+    for (std::size_t t = 0; t < n; ++t)
+      acc += x[t] * std::polar(1.0, sign * 2 * std::numbers::pi * static_cast<double>((k * t) % n) /
+                                        static_cast<double>(n));
+    out[k] = acc;
+  }
+  return out;
+}
 
 inline std::vector<float> gaussian_noise(std::size_t n, double sigma, std::uint32_t seed) {
   std::mt19937 gen(seed);
