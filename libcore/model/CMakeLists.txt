@@ -2,6 +2,7 @@
 torsion_core_module(model
   kinematics.cpp
   gearbox_config.cpp
+  fault_schedule.cpp
   hertz.cpp
   mesh.cpp
   planetary_model.cpp

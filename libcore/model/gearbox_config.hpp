@@ -95,7 +95,17 @@ struct SpallConfig {
   // turns with the planet). Ball faults: spin angle at t = 0. Empty: centred on the most loaded
   // ball of the solved steady state (the load zone), for ball faults 0.
   std::optional<double> angle_rad;
+  // A fault that develops. t is the simulated time of the output (CarrierSample::t_s, 0 at the end
+  // of the start-up transient). onset_s > 0: the bearing is healthy before onset_s (the spall is
+  // not there, not even in the start-up); 0: present from the start, start-up included. From the
+  // onset the depth is depth_m + growth_m_per_s·(t − onset_s), capped at the ball radius; the
+  // relief the ball sees stays limited by the spall's length (eqs 28-30).
+  double onset_s = 0.0;
+  double growth_m_per_s = 0.0;    // the documents give it per hour ("growth_m_per_h", "growth_mm_per_h")
 };
+
+// The depth C_d of spall `s` at time t_s (uncapped; before the onset: depth_m).
+[[nodiscard]] double spall_depth_at(const SpallConfig& s, double t_s) noexcept;
 
 enum class SlipModel { none, jitter, memory };
 
@@ -109,6 +119,7 @@ struct SlipConfig {
   double update_hz = 10000.0;
   double correlation_time_s = 0.01;
   std::vector<int> planets;       // 1-based; empty: every planet
+  double onset_s = 0.0;           // > 0: no slip before this time (t as SpallConfig::onset_s)
 };
 
 struct FaultConfig {
@@ -146,6 +157,8 @@ struct GearboxConfig {
 void parse_gearbox_config(config::ObjectReader& r, GearboxConfig& out);
 // The "faults" object alone: {"spalls": [...], "slip": {...}}.
 void parse_fault_config(config::ObjectReader& r, FaultConfig& out);
+// A spall's "angle_deg": degrees, or "load_zone" (empty: the solved load zone). Absent: unchanged.
+void read_spall_angle(config::ObjectReader& r, std::optional<double>& angle_rad);
 
 // Physical consistency: tooth counts (Z_r = Z_s + 2 Z_p, (Z_s+Z_r)/N integer for equal spacing,
 // assembly condition for given angles), positive masses/inertias/stiffnesses, spalls on an existing

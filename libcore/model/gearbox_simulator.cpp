@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <stdexcept>
 
 #include "model/planetary_model.hpp"
 #include "model/steady_state.hpp"
@@ -13,6 +14,10 @@
 namespace torsion::model {
 
 namespace {
+// A growing spall's depth is updated this often (simulated s): growth rates of mm per hour move it by
+// nanometres in that time, and each update costs one right-hand side.
+constexpr double kGrowthUpdateS = 0.01;
+
 // Platform-independent random numbers: mt19937_64 is fully specified by the standard; the
 // conversions below are written out so no library distribution changes the stream.
 double uniform01(std::mt19937_64& g) { return static_cast<double>(g() >> 11) * (1.0 / 9007199254740992.0); }
@@ -38,6 +43,7 @@ class GearboxSimulator::Impl {
     std::vector<PlanetaryModel::Spall> spalls;
     for (auto& s : faults_.spalls) {
       spalls.push_back(model_.resolve(s, y_.data()));
+      spalls.back().active = s.onset_s <= 0;  // a later fault is not there yet, not even in the modes
       if (!s.angle_rad) {  // report the resolved default
         const auto& r = spalls.back();
         s.angle_rad = s.kind == FaultKind::ball ? 0.0
@@ -60,10 +66,11 @@ class GearboxSimulator::Impl {
     k3_.resize(ns);
     k4_.resize(ns);
     tmp_.resize(ns);
-    setup_slip();
     const auto settle_steps = static_cast<std::uint64_t>(std::llround(sim.settle_s / dt_));
+    t_origin_ = static_cast<double>(settle_steps) * dt_;
+    setup_slip();
+    setup_schedule();
     for (std::uint64_t s = 0; s < settle_steps; ++s) step();
-    t_origin_ = static_cast<double>(step_index_) * dt_;
     if (!k1_valid_) evaluate_k1();
     end_ = point();
     prev_ = end_;
@@ -127,7 +134,20 @@ class GearboxSimulator::Impl {
   std::vector<int> slip_planets_;
   std::uint64_t steps_per_slip_ = 0;
   double slip_keep_ = 0, slip_sigma_ = 0;
+  bool slip_active_ = false;
+  std::uint64_t slip_start_step_ = 0;  // the step that drew the first offsets (or will)
   bool frozen_ = false;
+  // The fault schedule: spalls that appear later or grow, and a slip that starts later. Nothing
+  // here runs per step but one comparison with next_event_step_.
+  static constexpr std::uint64_t kNever = ~std::uint64_t{0};
+  struct Timed {
+    std::size_t spall = 0;         // index into faults_.spalls and the model's spalls
+    std::uint64_t onset_step = 0;  // first step it acts in
+  };
+  std::vector<Timed> timed_;
+  std::uint64_t next_event_step_ = kNever;
+  std::uint64_t growth_steps_ = 1;  // steps between depth updates of a growing spall
+  double depth_cap_m_ = 0;          // the ball radius: what the model accepts as a spall
 
  private:
   static const GearboxConfig& validated(const GearboxConfig& c, const FaultConfig& faults) {
@@ -137,6 +157,12 @@ class GearboxSimulator::Impl {
     validate_gearbox_config(full, problems);
     problems.throw_if_any("gearbox configuration");
     return c;
+  }
+
+  // The first step at or after output time t_s (step k integrates from k·dt − t_origin).
+  [[nodiscard]] std::uint64_t step_at(double t_s) const noexcept {
+    if (t_s <= 0) return 0;
+    return static_cast<std::uint64_t>(std::ceil((t_origin_ + t_s) / dt_ - 1e-9));
   }
 
   void setup_slip() {
@@ -151,6 +177,14 @@ class GearboxSimulator::Impl {
     const double period = static_cast<double>(steps_per_slip_) * dt_;
     slip_sigma_ = slip.amplitude_rad / std::sqrt(12.0);  // std of the paper's (0.5 - rand)·Φ_slip
     slip_keep_ = std::exp(-period / slip.correlation_time_s);
+    slip_start_step_ = step_at(slip.onset_s);
+    if (slip.onset_s <= 0) start_slip();  // else at its step (apply_schedule)
+  }
+
+  // The slip's first offsets; it is redrawn every steps_per_slip_ steps from here on.
+  void start_slip() noexcept {
+    const auto& slip = faults_.slip;
+    slip_active_ = true;
     for (int p : slip_planets_) {
       double* off = model_.ball_offsets(p);
       for (int j = 0; j < model_.balls(); ++j) {
@@ -159,6 +193,40 @@ class GearboxSimulator::Impl {
       }
       model_.refresh_ball_offsets(p);
     }
+  }
+
+  // Spalls with a time course, and a late slip, become events on the step counter.
+  void setup_schedule() {
+    depth_cap_m_ = config_.bearing.geometry.element_diameter_m / 2;
+    growth_steps_ = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(kGrowthUpdateS / dt_)));
+    for (std::size_t i = 0; i < faults_.spalls.size(); ++i) {
+      const auto& s = faults_.spalls[i];
+      if (s.onset_s > 0 || s.growth_m_per_s > 0) timed_.push_back({i, step_at(s.onset_s)});
+    }
+    if (!timed_.empty() || (!slip_active_ && !slip_planets_.empty())) next_event_step_ = 0;
+  }
+
+  // At next_event_step_: switches on what is due, deepens what grows, and finds the next event.
+  void apply_schedule() noexcept {
+    const double t = static_cast<double>(step_index_) * dt_ - t_origin_;
+    std::uint64_t next = kNever;
+    for (const Timed& e : timed_) {
+      if (step_index_ < e.onset_step) {
+        next = std::min(next, e.onset_step);
+        continue;
+      }
+      const SpallConfig& cfg = faults_.spalls[e.spall];
+      const double depth = std::min(spall_depth_at(cfg, t), depth_cap_m_);
+      model_.set_spall_state(e.spall, true, depth);
+      // Deeper than the geometry lets the ball drop (or than a spall can be): nothing changes any more.
+      const bool saturated = depth >= depth_cap_m_ || depth >= model_.spalls()[e.spall].limit_m;
+      if (cfg.growth_m_per_s > 0 && !saturated) next = std::min(next, step_index_ + growth_steps_);
+    }
+    if (!slip_active_ && !slip_planets_.empty()) {
+      if (step_index_ >= slip_start_step_) start_slip();
+      else next = std::min(next, slip_start_step_);
+    }
+    next_event_step_ = next;
   }
 
   void update_slip() noexcept {
@@ -190,7 +258,11 @@ class GearboxSimulator::Impl {
   // is the last evaluation of the previous one (its end state), unless the slip changed between.
   void step() noexcept {
     if (frozen_) return;
-    if (steps_per_slip_ != 0 && step_index_ % steps_per_slip_ == 0 && step_index_ != 0) {
+    if (step_index_ >= next_event_step_) {
+      apply_schedule();
+      k1_valid_ = false;
+    }
+    if (slip_active_ && step_index_ % steps_per_slip_ == 0 && step_index_ > slip_start_step_) {
       update_slip();
       k1_valid_ = false;
     }
@@ -246,6 +318,19 @@ LoadZone GearboxSimulator::load_zone(int planet) const {
 PlanetaryFrequencies GearboxSimulator::frequencies() const {
   return planetary_frequencies(impl_->config_.teeth, impl_->config_.bearing.geometry,
                                impl_->stats_.static_speed_rad_s / (2 * std::numbers::pi));
+}
+
+SpallState GearboxSimulator::spall_state(std::size_t index) const {
+  const auto& spalls = impl_->model_.spalls();
+  if (index >= spalls.size()) throw std::out_of_range("spall_state: no such spall");
+  const auto& s = spalls[index];
+  SpallState out;
+  out.active = s.active;
+  if (!s.active) return out;
+  const double t = static_cast<double>(impl_->step_index_) * impl_->dt_ - impl_->t_origin_;
+  out.depth_m = std::min(spall_depth_at(impl_->faults_.spalls[index], t), impl_->config_.bearing.geometry.element_diameter_m / 2);
+  out.relief_m = s.kind == FaultKind::ball ? std::max(s.outer_drop_m, s.inner_drop_m) : s.drop_m;
+  return out;
 }
 
 double GearboxSimulator::total_energy_j() const noexcept { return impl_->model_.energy(impl_->y_.data()); }

@@ -10,6 +10,12 @@
 // (SimulationConfig::settle_s). After that produce() is noexcept and allocation-free, and the
 // output is a deterministic function of (config, faults, seed) — also across produce() call
 // boundaries: two calls of 500 samples give the same samples as one call of 1000.
+//
+// Faults follow their schedule (SpallConfig::onset_s, growth_m_per_s; SlipConfig::onset_s): a
+// fault with an onset is absent until then — the output up to the onset is bit for bit the
+// healthy gearbox's with the same seed — and appears between two steps; a growing spall's depth
+// is updated every 10 ms of simulated time. Without a scheduled event the only cost per step is
+// one comparison.
 
 #include <cstddef>
 #include <cstdint>
@@ -46,6 +52,14 @@ struct LoadZone {
   double radial_load_n = 0;    // magnitude of the resultant bearing load
 };
 
+// A spall of the fault schedule now (between produce() calls).
+struct SpallState {
+  bool active = false;   // false before its onset (then depth and relief are 0)
+  double depth_m = 0;    // C_d now: depth_m + growth since the onset, capped at the ball radius
+  double relief_m = 0;   // the largest drop a ball sees in it: the depth limited by the geometry,
+                         // as of the last update (every 10 ms while it still changes)
+};
+
 class GearboxSimulator {
  public:
   // Uses config.faults.
@@ -69,6 +83,8 @@ class GearboxSimulator {
   [[nodiscard]] const GearboxConfig& config() const noexcept;
   [[nodiscard]] const FaultConfig& faults() const noexcept;  // with default angles resolved
   [[nodiscard]] LoadZone load_zone(int planet) const;         // 1-based
+  // State of faults().spalls[index] as of the last integrator step.
+  [[nodiscard]] SpallState spall_state(std::size_t index) const;
   // Kinematic frequencies at the static steady-state carrier speed.
   [[nodiscard]] PlanetaryFrequencies frequencies() const;
 

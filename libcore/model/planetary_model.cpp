@@ -133,9 +133,43 @@ void PlanetaryModel::cage_sincos(std::size_t planet, double angle, double& c, do
 }
 
 void PlanetaryModel::set_spalls(std::vector<Spall> spalls) {
-  spalls_ = std::move(spalls);
+  all_spalls_ = std::move(spalls);
+  spalls_.clear();
+  spalls_.reserve(all_spalls_.size());  // collect_active_spalls() then never allocates
+  collect_active_spalls();
+}
+
+void PlanetaryModel::collect_active_spalls() noexcept {
+  spalls_.clear();
   std::fill(faulty_.begin(), faulty_.end(), 0);
-  for (const auto& s : spalls_) faulty_[static_cast<std::size_t>(s.planet)]++;
+  for (const auto& s : all_spalls_) {
+    if (!s.active) continue;
+    spalls_.push_back(s);  // within the reserved capacity
+    faulty_[static_cast<std::size_t>(s.planet)]++;
+  }
+}
+
+void PlanetaryModel::apply_depth(Spall& s, double depth_m) noexcept {
+  s.depth_m = depth_m;
+  switch (s.kind) {
+    case FaultKind::inner_race:
+    case FaultKind::outer_race:
+      s.drop_m = std::min(depth_m, s.limit_m);
+      break;
+    case FaultKind::ball: {
+      const double flat = std::min(depth_m, s.limit_m);
+      s.outer_drop_m = std::max(flat - s.outer_race_m, 0.0);  // eq. 27
+      s.inner_drop_m = flat + s.inner_race_m;                  // eq. 29
+      break;
+    }
+  }
+}
+
+void PlanetaryModel::set_spall_state(std::size_t index, bool active, double depth_m) noexcept {
+  Spall& s = all_spalls_[index];
+  apply_depth(s, depth_m);
+  s.active = active;
+  collect_active_spalls();
 }
 
 double PlanetaryModel::load_torque(double omega) const noexcept {
@@ -175,12 +209,12 @@ PlanetaryModel::Spall PlanetaryModel::resolve(const SpallConfig& s, const double
   switch (s.kind) {
     case FaultKind::inner_race:
       r.width_rad = s.length_m / ri;
-      r.drop_m = std::min(s.depth_m, chord_drop(rb, x) + race_drop(ri, x));
+      r.limit_m = chord_drop(rb, x) + race_drop(ri, x);
       r.start_rad = s.angle_rad ? *s.angle_rad : zone.angle_rad - r.width_rad / 2;
       break;
     case FaultKind::outer_race:
       r.width_rad = s.length_m / ro;
-      r.drop_m = std::min(s.depth_m, chord_drop(rb, x) - race_drop(ro, x));
+      r.limit_m = chord_drop(rb, x) - race_drop(ro, x);
       // Positions are relative to the outer race, which has turned by φ_rel at the solved state.
       r.start_rad = (s.angle_rad ? *s.angle_rad : zone.angle_rad - r.width_rad / 2) -
                     relative_planet_angle(y, r.planet);
@@ -188,11 +222,13 @@ PlanetaryModel::Spall PlanetaryModel::resolve(const SpallConfig& s, const double
     case FaultKind::ball:
       // A flat of chord 2x on the ball (eq. 28); the window is the spin angle it spans.
       r.width_rad = s.length_m / rb;
-      r.outer_drop_m = std::max(std::min(s.depth_m, chord_drop(rb, x)) - race_drop(ro, x), 0.0);  // eq. 27
-      r.inner_drop_m = std::min(s.depth_m, chord_drop(rb, x)) + race_drop(ri, x);                 // eq. 29
+      r.limit_m = chord_drop(rb, x);
+      r.outer_race_m = race_drop(ro, x);
+      r.inner_race_m = race_drop(ri, x);
       r.start_rad = (s.angle_rad ? *s.angle_rad : 0.0) + spin_ratio_ * relative_planet_angle(y, r.planet);
       break;
   }
+  apply_depth(r, s.depth_m);
   return r;
 }
 

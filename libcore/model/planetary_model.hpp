@@ -65,10 +65,24 @@ class PlanetaryModel {
     double outer_drop_m = 0;  // ball faults: relief against the outer race (eqs 27-28)
     double inner_drop_m = 0;  // ball faults: relief against the inner race (eqs 29-30)
     double taper = 0.5;
+    // What the geometry of a spall of this length allows, whatever its depth (eqs 28-30): race
+    // faults: the largest relief; ball faults: the flat's own drop, and the race terms of eqs 27, 29.
+    double limit_m = 0;
+    double outer_race_m = 0;
+    double inner_race_m = 0;
+    double depth_m = 0;       // C_d the reliefs were computed from (apply_depth)
+    bool active = true;       // an inactive spall is not there (a scheduled fault before its onset)
   };
   void set_spalls(std::vector<Spall> spalls);
-  // Resolves a configured spall against a solved state y (load zone for default angles).
+  // Resolves a configured spall against a solved state y (load zone for default angles), at the
+  // configured depth, active.
   [[nodiscard]] Spall resolve(const SpallConfig& s, const double* y) const;
+  // A spall's reliefs for depth C_d = depth_m (each limited by the geometry, as in resolve()).
+  static void apply_depth(Spall& s, double depth_m) noexcept;
+  // Switches spall `index` (of set_spalls) on or off and sets its depth; between steps, no
+  // allocation. A planet without an active spall costs what a healthy one does.
+  void set_spall_state(std::size_t index, bool active, double depth_m) noexcept;
+  [[nodiscard]] const std::vector<Spall>& spalls() const noexcept { return all_spalls_; }  // as set, by index
 
   [[nodiscard]] double energy(const double* y) const noexcept;
   [[nodiscard]] LoadZone load_zone(const double* y, int planet) const noexcept;
@@ -109,8 +123,11 @@ class PlanetaryModel {
   std::vector<double> psi_, cos_psi_, sin_psi_;
   std::vector<double> nsp_x_, nsp_y_, nrp_x_, nrp_y_;  // lines of action per planet (force on the planet)
   std::vector<double> ball_off_, ball_ang_, ball_cos_, ball_sin_, ball_base_cos_, ball_base_sin_;  // nb per planet
-  std::vector<Spall> spalls_;
-  std::vector<int> faulty_;  // per planet: number of spalls on it
+  void collect_active_spalls() noexcept;
+
+  std::vector<Spall> all_spalls_;  // as set_spalls() gave them, active or not
+  std::vector<Spall> spalls_;      // the active ones, in that order: what rhs() sees
+  std::vector<int> faulty_;        // per planet: number of active spalls on it
   // Scratch, sized once.
   std::vector<double> fx_, fy_;  // per 2-D body force accumulators
   std::vector<double> tau_p_;

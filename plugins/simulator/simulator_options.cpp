@@ -3,6 +3,7 @@
 
 #include <net/if.h>
 
+#include <algorithm>
 #include <filesystem>
 
 namespace torsion::plugins::simulator {
@@ -39,6 +40,18 @@ void parse_can_output(config::ObjectReader& r, bool emit_ias, CanOutputOptions& 
   }
 }
 
+// "faults": the schedule, exclusive with the one-fault options "fault" and "planet".
+void parse_schedule(config::ObjectReader& r, SimulatorOptions& out) {
+  if (!r.has("faults")) return;
+  for (const char* key : {"fault", "planet"}) {
+    if (r.has(key))
+      r.report(key, "give either \"fault\"/\"planet\" (one fault from t = 0) or \"faults\" (a schedule), not both");
+  }
+  out.has_schedule = true;
+  const nlohmann::json* v = r.raw("faults");
+  model::parse_fault_schedule(*v, r.pointer_of("faults"), r.problems(), out.schedule);
+}
+
 }  // namespace
 
 bool CanOutputOptions::any_fd() const noexcept {
@@ -60,6 +73,7 @@ void parse_simulator_options(config::ObjectReader& r, SimulatorOptions& out) {
                   {{"config", FaultChoice::config}, {"none", FaultChoice::none}, {"inner", FaultChoice::inner},
                    {"outer", FaultChoice::outer}, {"ball", FaultChoice::ball}, {"slip", FaultChoice::slip}});
   r.optional("planet", out.planet, Range::closed(1, 16));
+  parse_schedule(r, out);
   std::int64_t seed = static_cast<std::int64_t>(out.seed);
   r.optional("seed", seed, Range::non_negative());
   out.seed = static_cast<std::uint64_t>(seed);
@@ -88,6 +102,10 @@ model::GearboxConfig resolve_gearbox(const SimulatorOptions& o, const std::strin
     std::error_code ec;
     if (!data_dir.empty() && std::filesystem::exists(shipped, ec)) g = model::load_gearbox_config(shipped.string());
   }
+  if (o.has_schedule) {
+    g.faults = o.schedule.faults;
+    return g;
+  }
   switch (o.fault) {
     case FaultChoice::config: break;
     case FaultChoice::none: g.faults = {}; break;
@@ -101,6 +119,24 @@ model::GearboxConfig resolve_gearbox(const SimulatorOptions& o, const std::strin
       break;
   }
   return g;
+}
+
+bool check_faults(const SimulatorOptions& o, const model::GearboxConfig& g, config::ObjectReader& r) {
+  const std::size_t before = r.problems().size();
+  if (o.has_schedule) {
+    model::check_fault_schedule(g, o.schedule, r.problems());
+    const auto& f = o.schedule.faults;
+    const bool timed = f.slip.onset_s > 0 || std::any_of(f.spalls.begin(), f.spalls.end(), [](const auto& s) {
+                         return s.onset_s > 0 || s.growth_m_per_s > 0;
+                       });
+    if (timed && o.loop_s > 0) {
+      r.report("loop_s", "replays its first loop_s seconds over and over: a fault with an onset or a growth would "
+                         "come back healthy every loop; use 0 with a schedule that develops");
+    }
+  } else if (o.fault != FaultChoice::config && o.planet > g.planets) {
+    r.report("planet", "the gearbox has " + std::to_string(g.planets) + " planets");
+  }
+  return r.problems().size() == before;
 }
 
 }  // namespace torsion::plugins::simulator

@@ -6,8 +6,14 @@
 //                                 //   <data_dir>/configs/paper-gearbox.json
 //     "fault": "config",          // config | none | inner | outer | ball | slip: "config" keeps the
 //                                 //   gearbox file's faults, the others replace them with the default
-//                                 //   spall (model::default_spall) or slip on `planet`
+//                                 //   spall (model::default_spall) or slip on `planet`, from t = 0
+//                                 //   (a one-entry schedule with onset 0)
 //     "planet": 1,                // 1-based planet carrying the fault
+//     "faults": [ ... ],          // instead of "fault"/"planet": a fault schedule
+//                                 //   (model/fault_schedule.hpp): faults that appear at onset_s
+//                                 //   (simulated s), grow, several at once, e.g.
+//                                 //   [{"kind": "inner", "planet": 1, "onset_s": 60, "depth_mm": 0.05,
+//                                 //     "growth_mm_per_h": 0.5}]; [] = healthy
 //     "seed": 1,                  // model randomness (slip)
 //     "mode": "realtime",         // realtime: paced to the wall clock | free_running: as fast as the
 //                                 //   model runs, blocking (never dropping) when the reader is slow
@@ -45,6 +51,7 @@
 #include "config/json_reader.hpp"
 #include "encoder/encoder_config.hpp"
 #include "io/can_codec.hpp"
+#include "model/fault_schedule.hpp"
 #include "model/gearbox_config.hpp"
 
 namespace torsion::plugins::simulator {
@@ -69,6 +76,8 @@ struct SimulatorOptions {
   std::string gearbox;
   FaultChoice fault = FaultChoice::config;
   int planet = 1;
+  bool has_schedule = false;         // "faults" given: it replaces the gearbox file's faults
+  model::FaultSchedule schedule;
   std::uint64_t seed = 1;
   Mode mode = Mode::realtime;
   double speed_factor = 1.0;
@@ -89,8 +98,12 @@ struct SimulatorOptions {
 // Reads every key with defaults, reports problems through `r`, calls r.finish().
 void parse_simulator_options(config::ObjectReader& r, SimulatorOptions& out);
 
-// The gearbox file (default: <data_dir>/configs/paper-gearbox.json) with the fault choice applied.
-// Throws config::ConfigError (the file's problems) or std::runtime_error.
+// The gearbox file (default: <data_dir>/configs/paper-gearbox.json) with the fault choice or the
+// schedule applied. Throws config::ConfigError (the file's problems) or std::runtime_error.
 model::GearboxConfig resolve_gearbox(const SimulatorOptions& o, const std::string& data_dir);
+
+// The checks of the fault choice against the gearbox (the planet exists; a schedule's entries fit
+// it), reported through `r` (the options' reader) at the options' pointers. True when all is well.
+bool check_faults(const SimulatorOptions& o, const model::GearboxConfig& g, config::ObjectReader& r);
 
 }  // namespace torsion::plugins::simulator

@@ -49,10 +49,7 @@ class SimulatorSource final : public source::Source {
       for (const auto& p : e.problems()) r.report("gearbox", e.source() + ": " + p.pointer + ": " + p.message);
       return;
     }
-    if (opt_.fault != FaultChoice::config && opt_.planet > g.planets) {
-      r.report("planet", "the gearbox has " + std::to_string(g.planets) + " planets");
-      return;
-    }
+    if (!check_faults(opt_, g, r)) return;
     deliver_ = !opt_.can.enabled || opt_.can.deliver;
     sim_ = std::make_unique<model::GearboxSimulator>(g, opt_.seed);
     encoder_ = std::make_unique<encoder::VirtualEncoder>(opt_.encoder, opt_.initial_counter);
@@ -84,7 +81,7 @@ class SimulatorSource final : public source::Source {
     discarded_ = counters_.add("discarded_at_stop", CounterSet::Kind::info);
     if (opt_.can.enabled) can_ = std::make_unique<CanOutput>(opt_.can, counters_, host_, opt_.mode == Mode::free_running);
     if (opt_.loop_s > 0) precompute_loop();
-    host_.log(TORSION_LOG_INFO, "simulator: fault " + std::string(fault_name()) + ", carrier " +
+    host_.log(TORSION_LOG_INFO, "simulator: faults: " + model::describe_faults(sim_->faults()) + ", carrier " +
                                     std::to_string(carrier_hz * k) + " Hz, " + std::to_string(edges.nominal_rate_hz) +
                                     " edges/s, " + (opt_.mode == Mode::realtime ? "realtime" : "free running") +
                                     can_description());
@@ -124,11 +121,6 @@ class SimulatorSource final : public source::Source {
   void fill_stats(torsion_source_stats& out) const noexcept override { counters_.fill(out); }
 
  private:
-  const char* fault_name() const noexcept {
-    static constexpr const char* kNames[] = {"config", "none", "inner", "outer", "ball", "slip"};
-    return kNames[static_cast<int>(opt_.fault)];
-  }
-
   std::string can_description() const {
     if (!opt_.can.enabled) return "";
     std::string d = ", CAN output on " + (opt_.can.interface.empty() ? "log " + opt_.can.log : opt_.can.interface);

@@ -85,10 +85,16 @@ class Daemon {
   int exit_status_ = -1;
 };
 
+// The shipped config starts healthy and the spall appears at 60 s (docs/model.md, "A fault that
+// develops"); here the inner-race spall is there from the start, so the first windows show it.
 TEST(EndToEnd, SubscriberSeesTheSeededInnerRaceFault) {
-  Daemon daemon([](nlohmann::json&) {});
+  Daemon daemon([](nlohmann::json& doc) {
+    auto& options = doc["sources"][0]["options"];
+    options.erase("faults");
+    options["fault"] = "inner";
+    options["planet"] = 1;
+  });
   ASSERT_TRUE(daemon.started());
-  ASSERT_EQ(daemon.config()["sources"][0]["options"]["fault"], "inner");  // the demo's seeded fault
   const std::string where = daemon.where();
   // A window is 65536 samples at ~22 kHz with a hop of half of it: ~1.5 s per window.
   const auto indicators = run_sub("--topic indicators --count 8 --timeout 90" + where);

@@ -9,3 +9,5 @@ torsion_add_gtest(test_model_faults SOURCES test_model_faults.cpp
 torsion_add_gtest(test_model_encoder SOURCES test_model_encoder.cpp LIBS torsion::model torsion::encoder)
 torsion_add_gtest(test_healthy_bpfi_lines SOURCES test_healthy_bpfi_lines.cpp
                   LIBS torsion::model PkgConfig::FFTW3 TIMEOUT 300)
+torsion_add_gtest(test_fault_schedule SOURCES test_fault_schedule.cpp
+                  LIBS torsion::model PkgConfig::FFTW3 TIMEOUT 300)

@@ -151,6 +151,30 @@ TEST(GearboxSimulator, ProduceAllocatesNothing) {
   EXPECT_EQ(sim.stats().nonfinite_events, 0u);
 }
 
+TEST(GearboxSimulator, FaultsThatAppearAndGrowAllocateNothingEither) {
+  auto c = test_config();
+  c.simulation.settle_s = 0.01;
+  c.faults.slip.model = SlipModel::jitter;
+  c.faults.slip.onset_s = 0.05;
+  auto inner = default_spall(FaultKind::inner_race, 1);
+  inner.onset_s = 0.02;
+  inner.depth_m = 2e-5;
+  inner.growth_m_per_s = 1e-4;
+  auto ball = default_spall(FaultKind::ball, 2);
+  ball.onset_s = 0.07;
+  c.faults.spalls = {inner, ball};
+  GearboxSimulator sim(c, 3);
+  std::vector<CarrierSample> s(2000);  // 0.1 s: every onset and several depth updates
+  g_allocations = 0;
+  g_counting = true;
+  sim.produce(s);
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_TRUE(sim.spall_state(0).active && sim.spall_state(1).active);
+  EXPECT_GT(sim.spall_state(0).relief_m, 2e-5);
+  EXPECT_EQ(sim.stats().nonfinite_events, 0u);
+}
+
 TEST(GearboxSimulator, PlanetBearingLoadZoneFacesTheCarrierCentre) {
   GearboxSimulator sim(test_config(), 1);
   const double w = sim.stats().static_speed_rad_s;

@@ -60,3 +60,14 @@ if(TARGET torsion-source-simulator)
     TIMEOUT 300)
   add_dependencies(test_simulator_can torsion-source-simulator)
 endif()
+
+if(TARGET torsion-source-simulator)
+  # The simulator's fault schedule: options and pointers, healthy until the onset, and the shipped
+  # configs/torsiond.json end to end (teach-in on the healthy gearbox, then the alarm).
+  torsion_add_gtest(test_simulator_schedule
+    SOURCES test_simulator_schedule.cpp
+    LIBS torsiond_pipeline
+    LABELS plugins integration
+    TIMEOUT 900)
+  add_dependencies(test_simulator_schedule torsion-source-simulator)
+endif()

@@ -6,3 +6,9 @@ torsion_add_gtest(test_tools_sim_analyze SOURCES test_sim_analyze.cpp LIBS torsi
 add_dependencies(test_tools_sim_analyze torsion-sim torsion-analyze)
 target_compile_definitions(test_tools_sim_analyze PRIVATE
   TORSION_SIM_EXE="$<TARGET_FILE:torsion-sim>" TORSION_ANALYZE_EXE="$<TARGET_FILE:torsion-analyze>")
+
+# torsion-sim's fault schedule alone (--fault-onset-s, --growth-mm-per-h, --faults FILE).
+torsion_add_gtest(test_tools_sim_schedule SOURCES test_sim_schedule.cpp LIBS nlohmann_json::nlohmann_json
+                  TIMEOUT 300)
+add_dependencies(test_tools_sim_schedule torsion-sim)
+target_compile_definitions(test_tools_sim_schedule PRIVATE TORSION_SIM_EXE="$<TARGET_FILE:torsion-sim>")
