@@ -95,9 +95,28 @@ std::string describe_value(const json& value) {
   return std::string(value.type_name()) + " " + text;
 }
 
+namespace {
+
+// Deeper than any torsion document needs (the deepest nests 6 levels). Every later walk over a
+// value (dump, compare, destroy) recurses once per level, so a document nested 60,000 levels deep
+// would overflow the stack far from here; it is refused as it is parsed.
+constexpr int kMaxDepth = 128;
+
+struct TooDeep {};
+
+}  // namespace
+
 json parse_document(std::string_view text, Problems& problems) {
   try {
-    return json::parse(text.begin(), text.end());
+    const json::parser_callback_t depth_guard = [](int depth, json::parse_event_t event, json&) {
+      if (depth > kMaxDepth && (event == json::parse_event_t::object_start || event == json::parse_event_t::array_start))
+        throw TooDeep{};
+      return true;
+    };
+    return json::parse(text.begin(), text.end(), depth_guard);
+  } catch (const TooDeep&) {
+    problems.add("", "not valid JSON here: nested more than " + std::to_string(kMaxDepth) + " levels deep");
+    return nullptr;
   } catch (const json::exception& e) {
     // parse_error for syntax; out_of_range for numbers no double can hold (e.g. 1e400).
     problems.add("", std::string("not valid JSON: ") + e.what());

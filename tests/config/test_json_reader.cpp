@@ -93,6 +93,29 @@ TEST(JsonReader, NumberOverflowIsAProblemNotACrash) {
   EXPECT_NE(problems.list()[0].message.find("not valid JSON"), std::string::npos);
 }
 
+// A document nested 60,000 levels deep overflowed the stack in describe_value's dump (every
+// config, sidecar and reload): it is refused while parsing. Configs nest 6 levels; 128 pass.
+TEST(JsonReader, DeeplyNestedDocumentIsAProblemNotACrash) {
+  for (const char* open : {"[", "{\"a\":"}) {
+    std::string text;
+    const std::string o = open, c = o == "[" ? "]" : "}";
+    for (int i = 0; i < 60000; ++i) text += o;
+    text += "1";
+    for (int i = 0; i < 60000; ++i) text += c;
+    Problems problems;
+    const auto j = torsion::config::parse_document("{\"window\": " + text + "}", problems);
+    EXPECT_TRUE(j.is_null());
+    ASSERT_EQ(problems.size(), 1u);
+    EXPECT_NE(problems.list()[0].message.find("nested more than 128 levels"), std::string::npos)
+        << problems.list()[0].message;
+  }
+  std::string ok = "1";
+  for (int i = 0; i < 120; ++i) ok = "[" + ok + "]";
+  Problems problems;
+  EXPECT_FALSE(torsion::config::parse_document(ok, problems).is_null());
+  EXPECT_TRUE(problems.empty());
+}
+
 TEST(JsonReader, LongValuesAreCutOnACharacterBoundary) {
   // 36 ASCII bytes then a 2-byte character straddling the cut at byte 37 of the dump.
   const auto j = nlohmann::json(std::string(35, 'a') + "\xc3\xa9" + std::string(10, 'b'));

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "baseline.hpp"
 
+#include "config/json_reader.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -14,13 +16,10 @@ namespace {
 constexpr const char* kKinds[diag::kFaultKinds] = {"inner_race", "outer_race", "ball"};
 
 nlohmann::json read_json(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw BaselineError(path + ": cannot open the baseline file");
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw BaselineError(path + ": not valid JSON (" + e.what() + ")");
-  }
+  config::Problems problems;
+  nlohmann::json doc = config::load_document(path, problems);  // depth-limited, never throws
+  if (!problems.empty()) throw BaselineError(path + ": " + problems.list()[0].message);
+  return doc;
 }
 
 // Numbers agree within 0.1 %: a sidecar's measured speed differs from run to run in its last digits,
@@ -56,12 +55,10 @@ bool is_saved_baseline(const std::string& path) {
   if (!in) return false;
   const int first = in.peek();
   if (first != '{' && first != ' ' && first != '\n' && first != '\t' && first != '\r') return false;
-  try {
-    const auto j = nlohmann::json::parse(in);
-    return j.is_object() && j.contains("torsion_baseline");
-  } catch (const nlohmann::json::exception&) {
-    return false;
-  }
+  in.close();
+  config::Problems problems;
+  const nlohmann::json j = config::load_document(path, problems);
+  return problems.empty() && j.is_object() && j.contains("torsion_baseline");
 }
 
 Baseline load_baseline(const std::string& path, const nlohmann::ordered_json& machine,
