@@ -150,3 +150,30 @@ TEST_F(SimSchedule, BadSchedulesAndContradictionsExit2) {
     EXPECT_FALSE(r.err.empty()) << args;
   }
 }
+
+// Outputs never overwrite inputs: `--config box.json --out box.wav` would have replaced the
+// gearbox file by the signal's sidecar (issue 13); nothing is written, exit 2, both named.
+TEST_F(SimSchedule, OutputThatWouldOverwriteAnInputIsRefused) {
+  const fs::path box = dir_ / "box.json";
+  fs::copy_file(fs::path(TORSION_SOURCE_DIR) / "configs" / "paper-gearbox.json", box);
+  const auto before = fs::file_size(box);
+  const Outcome r = sim("--config " + box.string() + " --out " + (dir_ / "box.wav").string() + " --seconds 0.1");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("would overwrite --config"), std::string::npos) << r.err;
+  EXPECT_EQ(fs::file_size(box), before);
+  EXPECT_FALSE(fs::exists(dir_ / "box.wav"));
+}
+
+// A diverging model (mesh stiffness 1e30) wrote an all -inf WAV and exited 0 (issue 13): now it
+// says the model diverged, exits 2 and leaves no output behind.
+TEST_F(SimSchedule, DivergingModelIsAnErrorAndLeavesNoOutput) {
+  std::ifstream in(fs::path(TORSION_SOURCE_DIR) / "configs" / "paper-gearbox.json");
+  nlohmann::json g = nlohmann::json::parse(in);
+  g["mesh"]["sun_planet_mean_stiffness_n_m"] = 1e30;
+  std::ofstream(dir_ / "stiff.json") << g.dump();
+  const Outcome r = sim("--config " + (dir_ / "stiff.json").string() + " --out " + (dir_ / "ias.wav").string() +
+                        " --seconds 0.1");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("the model diverged"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "ias.wav"));
+}

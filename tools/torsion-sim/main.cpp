@@ -215,6 +215,21 @@ int run_once(const Args& a, const model::GearboxConfig& cfg, bool tty) {
   o.measurement_noise_rad_s = a.noise_rad_s;
   o.progress = tty;
   const auto r = sim::run_simulation(cfg, o);
+  // A diverging model (e.g. an absurd mesh stiffness) writes inf/NaN: say so and fail. RK4 is
+  // stable for omega h < 2.8, i.e. f h < 0.45; past it, or with a speed no float holds, the output
+  // is not the gearbox.
+  const bool unstable = r.highest_mode_hz * r.time_step_s > 0.45;
+  if (unstable || !std::isfinite(static_cast<float>(r.mean_carrier_speed_rad_s)) ||
+      !std::isfinite(static_cast<float>(r.rms_deviation_rad_s))) {
+    std::error_code ec;
+    for (const std::string& p : {a.out, a.edges})
+      if (!p.empty()) std::filesystem::remove(p, ec);
+    char why[256];
+    std::snprintf(why, sizeof why, "mean carrier speed %g rad/s, highest mode %g Hz at a %g s step", r.mean_carrier_speed_rad_s,
+                  r.highest_mode_hz, r.time_step_s);
+    throw BadArguments(std::string("the model diverged (") + why +
+                       "): check the gearbox's stiffnesses and masses; nothing was kept of the output");
+  }
   if (!a.out.empty()) write_sidecar(a, cfg, r);
   if (a.json) {
     auto j = summary_json(r);
@@ -227,7 +242,30 @@ int run_once(const Args& a, const model::GearboxConfig& cfg, bool tty) {
   return 0;
 }
 
+// True when two paths name one file (existing or not: compared after making them absolute).
+bool same_file(const std::string& a, const std::string& b) {
+  if (a.empty() || b.empty()) return false;
+  std::error_code ec;
+  if (std::filesystem::exists(a, ec) && std::filesystem::exists(b, ec)) return std::filesystem::equivalent(a, b, ec);
+  return std::filesystem::weakly_canonical(a, ec) == std::filesystem::weakly_canonical(b, ec);
+}
+
+// Nothing torsion-sim writes may be one of its inputs: `--config box.json --out box.wav` would
+// otherwise replace box.json by the signal's sidecar without a word.
+void refuse_overwriting_inputs(const Args& a) {
+  std::vector<std::pair<std::string, std::string>> outputs;
+  if (!a.out.empty()) outputs = {{"--out", a.out}, {"the sidecar of --out", sim::sidecar_path(a.out)}};
+  if (!a.edges.empty()) outputs.emplace_back("--edges", a.edges);
+  const std::pair<std::string, std::string> inputs[] = {{"--config", a.config_path},
+                                                        {"--faults", a.faults.schedule_path}};
+  for (const auto& [oname, opath] : outputs)
+    for (const auto& [iname, ipath] : inputs)
+      if (same_file(opath, ipath))
+        throw BadArguments(oname + " would overwrite " + iname + " '" + ipath + "': choose another output name");
+}
+
 int run(Args& a) {
+  refuse_overwriting_inputs(a);
   const model::GearboxConfig cfg = build_config(a);
   const bool tty = isatty(STDERR_FILENO) != 0 && !a.no_progress;
   if (a.depth_sweep) return run_depth_sweep(a, cfg, tty);
