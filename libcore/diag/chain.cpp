@@ -25,6 +25,9 @@ using Clock = std::chrono::steady_clock;
 
 // Flags that leave a diagnosis standing but halve its confidence: what was analysed is not all
 // the machine said (samples missing, stuck, clipped or cut).
+// The highest fault fundamental must lie at least this many spectral bins up for a family to be read.
+constexpr double kMinFundamentalBins = 4.0;
+
 // Samples on each side of a repair whose cepstrum-whitened value is not trusted (blank_repairs).
 constexpr int kCepstrumSpread = 64;
 
@@ -381,6 +384,9 @@ const WindowResult& Chain::Impl::analyze(std::span<const float> x, const WindowC
     double f_max = 0;
     for (std::size_t i = 0; i < kFaultKinds; ++i) f_max = std::max(f_max, families.specs[i].fundamental_hz);
     if (!(2 * f_max < 0.5 * fs)) r.flags |= quality::kBadRate;
+    // ... and well above the spectrum's resolution, or the speed is wrong for this window (a
+    // sidecar's shaft_speed_hz of 1e-300 put every line at 0 Hz and read as healthy).
+    if (!(f_max > kMinFundamentalBins * fs / static_cast<double>(fft_size))) r.flags |= quality::kBadRate;
   }
   if (r.flags & quality::kFatalFlags) {
     r.times.total_s = seconds(t0, Clock::now());

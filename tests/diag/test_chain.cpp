@@ -192,6 +192,8 @@ TEST(ChainBadInput, FlaggedNeverConfident) {
   expect_fatal(longer, quality::kTooLong, ctx);
   // A rate far too low for this bearing's lines (BPFI 162 Hz at 500 samples/s).
   expect_fatal(x, quality::kBadRate, WindowContext{500.0, 0, m.shaft_speed_hz, 0});
+  // A speed that puts every line below the window's resolution (a sidecar's 1e-300 Hz).
+  expect_fatal(x, quality::kBadRate, WindowContext{12000.0, 0, 1e-300, 0});
   MachineConfig no_speed = m;
   no_speed.shaft_speed_hz = 0;
   Chain chain2(ChainParams{}, no_speed, 65536, 12000.0);

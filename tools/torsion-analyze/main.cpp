@@ -352,6 +352,20 @@ void print_text(const std::string& path, const diag::WindowResult& r) {
   if (!flags.empty()) std::printf("  flags: %s\n", flags.c_str());
 }
 
+// A window the chain refused: what it lacks on stderr, the flags in the JSON; exit status 2.
+int report_unanalysable(const Options& o, const Loaded& l, const diag::Chain& chain, const diag::WindowResult& r,
+                        nlohmann::ordered_json& out) {
+  out.update(analyze::result_json(r, chain));
+  std::cerr << "torsion-analyze: " << o.signal_path << ": cannot analyse this signal (" << fatal_reasons(r.flags)
+            << "; " << l.x.size() << " samples at " << r.sample_rate_hz << " Hz, reference speed "
+            << r.reference_speed_hz << " Hz";
+  if (r.flags & (diag::quality::kTooShort | diag::quality::kTooLong))
+    std::cerr << "; the chain takes " << chain.min_window() << " to " << chain.max_window() << " samples";
+  std::cerr << ")\n";
+  if (o.json) std::cout << out.dump(1) << '\n';
+  return 2;
+}
+
 int run(int argc, char** argv) {
   CLI::App app{"torsion-analyze: planet-bearing / bearing fault diagnosis of one recorded signal "
                "(conditioning -> pre-whitening -> MED -> band -> squared envelope -> fault evidence)"};
@@ -388,13 +402,7 @@ int run(int argc, char** argv) {
   if (src.have_meta) out["sidecar"] = o.meta_path;
   if (src.have_meta && !src.meta.quantity.empty()) out["quantity"] = src.meta.quantity;
   out["machine"] = analyze::machine_json(machine);
-  if ((r.flags & diag::quality::kFatalFlags) != 0) {
-    out.update(analyze::result_json(r, chain));
-    std::cerr << "torsion-analyze: " << o.signal_path << ": cannot analyse this signal (" << fatal_reasons(r.flags)
-              << "; " << l.x.size() << " samples, chain needs >= " << chain.min_window() << ")\n";
-    if (o.json) std::cout << out.dump(1) << '\n';
-    return 2;
-  }
+  if ((r.flags & diag::quality::kFatalFlags) != 0) return report_unanalysable(o, l, chain, r, out);
   if (!o.save_baseline.empty()) {
     analyze::Baseline b{o.signal_path, r.diagnosis.scores_db, l.x.size()};
     analyze::save_baseline(o.save_baseline, b, analyze::machine_json(machine), analyze::params_json(params));
