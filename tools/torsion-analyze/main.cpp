@@ -10,6 +10,7 @@
 // analyse: empty, constant, NaN, too short; a baseline of another machine or chain), 1 internal
 // error. See docs/chain.md.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -337,9 +338,10 @@ nlohmann::ordered_json baseline_json(const analyze::Baseline& b, double margin_d
 }
 
 void print_text(const std::string& path, const diag::WindowResult& r) {
+  auto shown = [](double v) { return std::isfinite(v) ? v : 0.0; };  // as the JSON reports them
   std::printf("%s: %s (confidence %.2f); kurtosis raw %.2f, LP %.2f, MED %.2f; band %.0f-%.0f Hz\n", path.c_str(),
-              diag::to_string(r.diagnosis.state), r.diagnosis.confidence, r.kurtosis_raw, r.kurtosis_lp,
-              r.kurtosis_med, r.band_low_hz, r.band_high_hz);
+              diag::to_string(r.diagnosis.state), r.diagnosis.confidence, shown(r.kurtosis_raw), shown(r.kurtosis_lp),
+              shown(r.kurtosis_med), r.band_low_hz, r.band_high_hz);
   for (std::size_t i = 0; i < r.family_count; ++i) {
     const auto& f = r.families[i];
     std::printf("  %-14s expected %8.3f Hz found %8.3f Hz  SNR %5.1f dB  sidebands %5.1f dB  %d/%d harmonics\n",
