@@ -14,7 +14,8 @@ target_link_libraries(torsiond_config
   PUBLIC torsion::config torsion_encoder torsion_io torsion_diag torsiond_dds nlohmann_json::nlohmann_json
   PRIVATE torsion_warnings)
 
-add_library(torsiond_app STATIC cli.cpp logging.cpp notify.cpp signals.cpp parts.cpp plugin_check.cpp lifecycle.cpp)
+add_library(torsiond_app STATIC cli.cpp logging.cpp notify.cpp signals.cpp parts.cpp plugin_check.cpp lifecycle.cpp
+            state_dir.cpp)
 target_link_libraries(torsiond_app
   PUBLIC torsiond_config torsiond_pipeline torsiond_dds spdlog::spdlog CLI11::CLI11 PkgConfig::SYSTEMD Threads::Threads
   PRIVATE torsion_warnings)

@@ -5,6 +5,8 @@
 // monitor. The daemon document's ChannelConfig and the pipeline's ChannelSpec both carry it, so
 // that the one is handed to the other as a whole.
 
+#include <nlohmann/json.hpp>
+
 #include "diag/chain_params.hpp"
 #include "diag/health_monitor.hpp"
 #include "diag/machine_config.hpp"
@@ -21,6 +23,10 @@ struct ChannelProcessing {
   diag::MachineConfig machine;
   diag::ChainParams chain;
   diag::HealthMonitorParams diagnosis;
+  // The machine and chain sections as the document gave them (null when absent): what a persisted
+  // baseline was taught under (daemon/pipeline/baseline_store.hpp).
+  nlohmann::json machine_doc;
+  nlohmann::json chain_doc;
 };
 
 }  // namespace torsion::daemon::app

@@ -45,6 +45,12 @@ std::optional<int> parse_cli(int argc, const char* const* argv, CliOptions& opti
   app.add_flag("--skip-plugins", options.skip_plugins,
                "With --check-config: check the document only, load no plugin (their options are not checked)")
       ->needs(check_opt);
+  std::string reteach;
+  auto* reteach_opt = app.add_option("--reteach", reteach,
+                                     "Re-teach CHANNEL: remove its saved baseline from the state directory and "
+                                     "make the running daemon (torsiond.pid there) reload, so the channel teaches "
+                                     "in afresh (docs/operations.md)");
+  reteach_opt->type_name("CHANNEL")->excludes(check_opt);
   app.footer("Exit status: 0 ok, 1 runtime failure, 2 usage or configuration error (docs/operations.md).");
   try {
     app.parse(argc, argv);
@@ -57,6 +63,7 @@ std::optional<int> parse_cli(int argc, const char* const* argv, CliOptions& opti
     if (parse_log_level(level, parsed)) options.log_level = parsed;
   }
   if (check_opt->count() > 0) options.check_config = check;
+  if (reteach_opt->count() > 0) options.reteach = reteach;
   return std::nullopt;
 }
 

@@ -4,6 +4,7 @@
 //
 //   torsiond [--config FILE] [--log-level LEVEL]   run the daemon
 //   torsiond --check-config FILE [--skip-plugins] validate FILE, print every problem, exit 0 or 2
+//   torsiond --reteach CHANNEL [--config FILE]    forget CHANNEL's baseline, make the daemon teach in
 //   torsiond --help | --version
 
 #include <optional>
@@ -19,6 +20,7 @@ struct CliOptions {
   std::optional<LogLevel> log_level;       // --log-level: overrides the config's log_level
   std::optional<std::string> check_config; // --check-config FILE
   bool skip_plugins = false;               // --skip-plugins: --check-config checks the document only
+  std::optional<std::string> reteach;      // --reteach CHANNEL: re-teach one channel (state_dir.hpp)
 };
 
 // The compiled-in default for --config: <sysconfdir>/torsion/torsiond.json (/etc/... for /usr).

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdlib>
 #include <map>
 #include <string_view>
 #include <utility>
@@ -81,6 +82,11 @@ void read_channel(const json& value, const std::string& pointer, Problems& probl
   read_section(r, "machine", out.machine, diag::parse_machine_config);
   read_section(r, "chain", out.chain, diag::parse_chain_params);
   read_section(r, "diagnosis", out.diagnosis, diag::parse_health_params);
+  // As written (parsed above): a persisted baseline records them and is refused when they change.
+  if (value.is_object()) {
+    if (const auto it = value.find("machine"); it != value.end()) out.machine_doc = *it;
+    if (const auto it = value.find("chain"); it != value.end()) out.chain_doc = *it;
+  }
   r.finish();
 }
 
@@ -176,6 +182,11 @@ DaemonConfig parse_daemon_config(const json& document, Problems& problems) {
   root.optional("plugin_dir", cfg.plugin_dir);
   root.optional("status_period_s", cfg.status_period_s, Range::closed(0.1, 3600.0));
   root.optional("watchdog_stall_s", cfg.watchdog_stall_s, Range::closed(1.0, 3600.0));
+  // systemd's StateDirectory= sets STATE_DIRECTORY; without either there is no persistence.
+  // It may list several directories, ':'-separated; ours is the first.
+  if (const char* env = std::getenv("STATE_DIRECTORY"); env != nullptr)
+    cfg.state_dir = std::string(env).substr(0, std::string_view(env).find(':'));
+  root.optional("state_dir", cfg.state_dir);
   read_list(root, "sources", kMaxSources, cfg.sources, read_source);
   read_list(root, "channels", kMaxChannels, cfg.channels, read_channel);
   read_section(root, "dds", cfg.dds, dds::parse_dds_config);

@@ -72,6 +72,7 @@ struct DaemonConfig {
   std::string plugin_dir;         // "" = the build tree's plugins when run from it, else the installed ones
   double status_period_s = 1.0;   // Status publication and counter logging period
   double watchdog_stall_s = 10.0; // no pipeline progress for this long: stop petting the watchdog
+  std::string state_dir;          // taught baselines + pid file; default $STATE_DIRECTORY, "" = none
   std::vector<SourceConfig> sources;
   std::vector<ChannelConfig> channels;
   dds::DdsConfig dds;

@@ -19,6 +19,7 @@
 #include "daemon/app/parts.hpp"
 #include "daemon/app/progress_watchdog.hpp"
 #include "daemon/app/signals.hpp"
+#include "daemon/app/state_dir.hpp"
 #include "daemon/app/threads.hpp"
 
 namespace torsion::daemon::app {
@@ -83,8 +84,12 @@ class Daemon {
                  cfg_.path, cfg_.sources.size(), cfg_.channels.size());
     log_thread_table();
     int status = kExitOk;
+    write_pid_file(cfg_.state_dir);  // first: it creates the directory the channels' baselines go to
     parts_ = start_parts(cfg_, status);
-    if (!parts_) return status;
+    if (!parts_) {
+      remove_pid_file(cfg_.state_dir);
+      return status;
+    }
 
     reset_watchdog(Clock::now());
     if (const auto timeout = notifier_.watchdog_timeout())
@@ -95,6 +100,7 @@ class Daemon {
     spdlog::info("torsiond ready");
 
     const int exit_status = loop();
+    remove_pid_file(cfg_.state_dir);
     notifier_.stopping("stopping");
     spdlog::info("stopping");
     const auto t0 = Clock::now();
@@ -182,6 +188,10 @@ class Daemon {
     int status = kExitOk;
     parts_ = start_parts(next, status);
     if (parts_) {
+      if (next.state_dir != cfg_.state_dir) {
+        remove_pid_file(cfg_.state_dir);
+        write_pid_file(next.state_dir);
+      }
       cfg_ = std::move(next);
       apply_log_level();
       spdlog::info("reloaded: {} source(s), {} channel(s)", cfg_.sources.size(), cfg_.channels.size());

@@ -11,6 +11,7 @@
 #include "daemon/app/lifecycle.hpp"
 #include "daemon/app/logging.hpp"
 #include "daemon/app/signals.hpp"
+#include "daemon/app/state_dir.hpp"
 
 int main(int argc, char** argv) {
   namespace app = torsion::daemon::app;
@@ -21,6 +22,7 @@ int main(int argc, char** argv) {
     app::setup_logging(app::LogTarget::kStderr, cli.log_level.value_or(app::LogLevel::kWarn));
     return app::run_check_config(*cli.check_config, cli.skip_plugins, std::cout, std::cerr);
   }
+  if (cli.reteach) return app::run_reteach(*cli.reteach, cli.config_path, std::cout, std::cerr);
   try {
     app::SignalChannel signals;  // first: every thread started later inherits the blocked mask
     app::setup_logging(app::stderr_is_journal() ? app::LogTarget::kJournal : app::LogTarget::kStderr,

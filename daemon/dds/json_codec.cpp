@@ -211,7 +211,8 @@ json to_json(const Status& s) {
                         {"latency_last_ms", number(x.latency_last_ms)},
                         {"latency_max_ms", number(x.latency_max_ms)},
                         {"latency_mean_ms", number(x.latency_mean_ms)},
-                        {"drops", drops_json(x.drops._buffer, x.drops._length)}});
+                        {"drops", drops_json(x.drops._buffer, x.drops._length)},
+                        {"baseline", {{"state", x.baseline}, {"note", x.baseline_note}}}});
   }
   return {{"node", s.node},
           {"timestamp_ns", s.timestamp_ns},

@@ -259,6 +259,8 @@ void to_status(const pipeline::StatusSnapshot& snap, const std::string& node, co
     o.latency_last_ms = in.latency_last_ms;
     o.latency_max_ms = in.latency_max_ms;
     o.latency_mean_ms = in.latency_mean_ms;
+    set_string(o.baseline, in.baseline);
+    set_string(o.baseline_note, in.baseline_note);
     truncated += fill_drops(in.drops, b.channel_drops[i], o.drops._buffer, o.drops._length);
     o.drops._maximum = torsion_topics_kMaxDropReasons;
     o.drops._release = false;

@@ -17,7 +17,7 @@ target_compile_definitions(torsiond_plugin_loader PRIVATE
   TORSION_DATA_INSTALL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/torsion")
 
 add_library(torsiond_pipeline STATIC
-  acquisition.cpp analysis.cpp diag_analyzer.cpp result_ring.cpp status.cpp
+  acquisition.cpp analysis.cpp baseline_store.cpp diag_analyzer.cpp result_ring.cpp status.cpp
   pipeline.cpp daemon_config_adapter.cpp)
 add_library(torsiond::pipeline ALIAS torsiond_pipeline)
 target_include_directories(torsiond_pipeline PUBLIC ${PROJECT_SOURCE_DIR})

@@ -217,6 +217,9 @@ ChannelStatus ChannelAnalysis::status() const {
   c.windows_skipped = windows_skipped_.load(std::memory_order_relaxed);
   c.windows_flagged = windows_flagged_.load(std::memory_order_relaxed);
   c.alarms = alarms_.load(std::memory_order_relaxed);
+  auto baseline = analyzer_->baseline_info();
+  c.baseline = std::move(baseline.state);
+  c.baseline_note = std::move(baseline.note);
   c.latency_last_ms = latency_last_ms_.load(std::memory_order_relaxed);
   c.latency_max_ms = latency_max_ms_.load(std::memory_order_relaxed);
   c.latency_mean_ms = c.windows > 0 ? latency_sum_ms_.load(std::memory_order_relaxed) / static_cast<double>(c.windows) : 0.0;

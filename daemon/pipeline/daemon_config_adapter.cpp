@@ -11,6 +11,7 @@ PipelineConfig from_daemon_config(const app::DaemonConfig& cfg) {
   PipelineConfig out;
   out.plugin_dir = cfg.plugin_dir;
   out.data_dir = default_data_dir();
+  out.state_dir = cfg.state_dir;
   for (std::size_t i = 0; i < cfg.sources.size(); ++i) {
     SourceSpec s;
     s.name = cfg.sources[i].name;
@@ -25,6 +26,7 @@ PipelineConfig from_daemon_config(const app::DaemonConfig& cfg) {
     static_cast<app::ChannelProcessing&>(ch) = c;
     ch.pointer = "/channels/" + std::to_string(i);
     ch.name = c.name;
+    ch.state_dir = cfg.state_dir;
     ch.source = cfg.sources.size();
     for (std::size_t s = 0; s < cfg.sources.size(); ++s)
       if (cfg.sources[s].name == c.source) ch.source = s;

@@ -36,6 +36,7 @@ struct ChannelSpec : app::ChannelProcessing {
   std::uint32_t source_channel = 0;
   ChannelInput input = ChannelInput::encoder_ticks;
   std::string pointer;             // "/channels/N", for messages
+  std::string state_dir;           // where its taught baseline persists (baseline_store.hpp); "" = nowhere
 };
 
 struct Timing {
@@ -54,6 +55,7 @@ struct Timing {
 struct PipelineConfig {
   std::string plugin_dir;  // "" = default_plugin_dir()
   std::string data_dir;    // passed to plugins (default paths such as the gearbox config)
+  std::string state_dir;   // DaemonConfig::state_dir (also copied into each ChannelSpec)
   std::vector<SourceSpec> sources;
   std::vector<ChannelSpec> channels;
   Timing timing;

@@ -53,6 +53,7 @@ std::string StatusSnapshot::summary() const {
                   static_cast<unsigned long long>(c.windows_skipped), static_cast<unsigned long long>(drops),
                   c.latency_last_ms);
     out += buf;
+    if (c.baseline != "off" && c.baseline != "loaded") out.insert(out.size() - 2, " baseline=" + c.baseline);
   }
   if (!out.empty()) out.pop_back();
   return out;

@@ -57,6 +57,8 @@ struct ChannelStatus {
   std::uint64_t windows_skipped = 0;  // windows dropped by the gap policy
   std::uint64_t windows_flagged = 0;  // windows analysed with a defect flag (flag policy)
   std::uint64_t alarms = 0;           // health state changes
+  std::string baseline = "off";       // persisted baseline: off|teaching|loaded|saved|save_failed
+  std::string baseline_note;          // why it teaches in: a refused file, a re-teach; or a failed save
   double latency_last_ms = 0.0;       // window complete (batch popped) → record in the result ring
   double latency_max_ms = 0.0;        // maximum since start
   double latency_mean_ms = 0.0;

@@ -7,6 +7,7 @@
 #include <functional>
 #include <memory>
 #include <span>
+#include <string>
 
 #include "daemon/pipeline/pipeline_config.hpp"
 #include "daemon/pipeline/result_ring.hpp"
@@ -22,6 +23,13 @@ class WindowAnalyzer {
   virtual void analyze(std::span<const float> window, const diag::WindowContext& ctx, AnalysisRecord& out) noexcept = 0;
   // The hysteresis-filtered health state after the last window.
   [[nodiscard]] virtual diag::DiagnosisState health() const noexcept = 0;
+  // The persisted baseline (baseline_store.hpp), for Status: state "off" (not persisted),
+  // "teaching", "loaded", "saved", "save_failed"; note says why (a refused file, a failed write).
+  struct BaselineInfo {
+    std::string state = "off";
+    std::string note;
+  };
+  [[nodiscard]] virtual BaselineInfo baseline_info() const { return {}; }
 };
 
 // What a channel's analyzer is built from: its spec and the window geometry in use.

@@ -35,6 +35,17 @@ void HealthMonitor::restart_baseline() noexcept {
   m2_ = {};
 }
 
+bool HealthMonitor::adopt_baseline(const Baseline& b) noexcept {
+  if (!params_.use_baseline || b.windows != params_.baseline_windows) return false;
+  for (std::size_t i = 0; i < kFaultKinds; ++i)
+    if (!std::isfinite(b.mean[i]) || !std::isfinite(b.m2[i]) || b.m2[i] < 0) return false;
+  restart_baseline();
+  taught_ = b.windows;
+  mean_ = b.mean;
+  m2_ = b.m2;
+  return true;
+}
+
 std::array<double, kFaultKinds> HealthMonitor::baseline_std() const noexcept {
   std::array<double, kFaultKinds> s{};
   if (taught_ < 2) return s;

@@ -46,6 +46,14 @@ struct StateChange {
   std::array<double, kFaultKinds> baseline_db{};  // the thresholds the scores were judged against
 };
 
+// What teach-in learned, enough to judge with (Welford sums): kept across restarts by the daemon
+// (daemon/pipeline/baseline_store.hpp) so that a restart does not teach the machine in again.
+struct Baseline {
+  int windows = 0;                          // windows taught (== baseline_windows when complete)
+  std::array<double, kFaultKinds> mean{};   // mean score [dB] per fault kind
+  std::array<double, kFaultKinds> m2{};     // sum of squared deviations (std = sqrt(m2 / (windows - 1)))
+};
+
 class HealthMonitor {
  public:
   // Throws std::invalid_argument on out-of-range params (baseline_windows >= 1 when used,
@@ -55,6 +63,14 @@ class HealthMonitor {
   std::optional<StateChange> update(const WindowResult& w) noexcept;
 
   void restart_baseline() noexcept;  // forget the baseline and teach in again
+
+  // The baseline as taught so far (complete when !teaching()).
+  [[nodiscard]] Baseline baseline() const noexcept { return {taught_, mean_, m2_}; }
+  // Adopts a complete baseline taught earlier: no teach-in, the next window is judged; the state
+  // stays unknown until hysteresis_windows windows agree on a verdict. Returns false and changes
+  // nothing when it does not fit (use_baseline off, windows != baseline_windows, non-finite or
+  // negative values), so a stale or damaged file can never half-configure the monitor.
+  bool adopt_baseline(const Baseline& b) noexcept;
 
   [[nodiscard]] DiagnosisState state() const noexcept { return state_; }
   [[nodiscard]] double confidence() const noexcept { return confidence_; }

@@ -14,3 +14,5 @@ foreach(t torsiond_cli torsiond_lifecycle)
                                                TORSION_VERSION="${PROJECT_VERSION}")
   add_dependencies(test_${t} torsiond torsion-source-simulator)  # the shipped config's source
 endforeach()
+
+torsion_add_gtest(test_baseline_store SOURCES test_baseline_store.cpp LIBS torsiond_app LABELS daemon)
