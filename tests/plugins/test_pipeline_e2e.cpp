@@ -3,7 +3,10 @@
 // ring → eq. 40 → windows → the real diagnostic chain → health monitor → result ring.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <chrono>
+#include <filesystem>
 #include <thread>
 
 #include "pipeline_test_util.hpp"
@@ -80,4 +83,58 @@ TEST(PipelineEndToEnd, HealthyGearboxRaisesNoFaultAlarm) {
   ASSERT_EQ(o.per_window.size(), kWindows) << o.status.summary();
   EXPECT_EQ(o.alarm_window, 0U) << o.status.summary();
   EXPECT_NE(o.health, DiagnosisState::inner_race);
+}
+
+namespace {
+
+struct PersistRun {
+  std::size_t healthy_at = 0;  // window index of the alarm unknown -> healthy (0: none)
+  DiagnosisState health = DiagnosisState::unknown;
+  ChannelStatus channel;
+};
+
+// The healthy gearbox with a taught baseline persisted in `dir`: 3 teach-in windows, hysteresis 2.
+PersistRun run_persisted(const std::string& dir, std::size_t windows) {
+  PipelineConfig cfg = paper_config("none");
+  ChannelSpec& c = cfg.channels[0];
+  c.diagnosis.use_baseline = true;
+  c.diagnosis.baseline_windows = 3;
+  c.diagnosis.hysteresis_windows = 2;
+  c.chain_doc = {{"note", "as written in the config"}};
+  c.state_dir = dir;
+  Pipeline p(cfg);
+  p.start();
+  PersistRun o;
+  AnalysisRecord r;
+  std::size_t seen = 0;
+  const auto end = std::chrono::steady_clock::now() + 240s;
+  while (seen < windows && std::chrono::steady_clock::now() < end) {
+    if (!p.results().try_pop(r)) {
+      std::this_thread::sleep_for(10ms);
+      continue;
+    }
+    ++seen;
+    o.health = r.health;
+    if (r.alarm.present && r.alarm.state == DiagnosisState::healthy && o.healthy_at == 0) o.healthy_at = r.window_index;
+  }
+  o.channel = find_channel(p.status(), "carrier");
+  p.stop();
+  return o;
+}
+
+}  // namespace
+
+TEST(PipelineEndToEnd, SavedBaselineSurvivesARestartWithoutTeachIn) {
+  std::string tmpl = "/tmp/torsion-e2e-baseline-XXXXXX";
+  const std::string dir = ::mkdtemp(tmpl.data());
+  const PersistRun first = run_persisted(dir, 4);
+  EXPECT_EQ(first.channel.baseline, "saved") << first.channel.baseline_note;
+  EXPECT_EQ(first.healthy_at, 3U);  // the end of teach-in
+  EXPECT_EQ(first.health, DiagnosisState::healthy);
+
+  const PersistRun second = run_persisted(dir, 3);
+  EXPECT_EQ(second.channel.baseline, "loaded") << second.channel.baseline_note;
+  EXPECT_EQ(second.healthy_at, 2U);  // judged from the first window: the verdict after hysteresis
+  EXPECT_EQ(second.health, first.health);
+  std::filesystem::remove_all(dir);
 }
