@@ -177,3 +177,30 @@ TEST(TorsiondLifecycle, InvalidConfigNeverSignalsReady) {
   EXPECT_EQ(*status, 2) << child.err();
   EXPECT_FALSE(notify.receive(100ms).has_value()) << "no READY=1 for a config that cannot run";
 }
+
+// The state directory from systemd's $STATE_DIRECTORY: torsiond.pid while running, and
+// `torsiond --reteach` makes the running daemon reload and teach the channel in afresh.
+TEST(TorsiondLifecycle, ReteachSignalsTheRunningDaemonThroughThePidFile) {
+  TempDir state;
+  const std::string env = "STATE_DIRECTORY=" + state.path();
+  Daemon d("reteach", {env});
+  ASSERT_TRUE(d.notify.wait_for("READY=1", kStartTimeout)) << d.log();
+  EXPECT_EQ(torsion::test::read_file(state.file("torsiond.pid")), std::to_string(d.child->pid()) + "\n");
+  EXPECT_NE(d.log().find("channel carrier: no baseline " + state.file("baseline-carrier.json")), std::string::npos)
+      << d.log();
+
+  const auto r = torsion::test::run({kTorsiond, "--reteach", "carrier", "--config", d.config}, {env});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("torsiond (pid " + std::to_string(d.child->pid()) + ") reloads"), std::string::npos) << r.out;
+  ASSERT_TRUE(d.notify.wait_for("RELOADING=1", 5s)) << d.log();
+  ASSERT_TRUE(d.notify.wait_for("READY=1", kStartTimeout)) << d.log();
+  EXPECT_NE(d.log().find("channel carrier: re-teach requested; teaching in afresh"), std::string::npos) << d.log();
+
+  const auto unknown = torsion::test::run({kTorsiond, "--reteach", "nosuch", "--config", d.config}, {env});
+  EXPECT_EQ(unknown.status, 2);
+  EXPECT_NE(unknown.err.find("no channel named \"nosuch\""), std::string::npos) << unknown.err;
+
+  d.child->signal(SIGTERM);
+  ASSERT_EQ(d.child->wait(2s).value_or(-1), 0) << d.log();
+  EXPECT_FALSE(std::ifstream(state.file("torsiond.pid")).good());
+}

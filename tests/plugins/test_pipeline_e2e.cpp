@@ -94,13 +94,13 @@ struct PersistRun {
 };
 
 // The healthy gearbox with a taught baseline persisted in `dir`: 3 teach-in windows, hysteresis 2.
-PersistRun run_persisted(const std::string& dir, std::size_t windows) {
+PersistRun run_persisted(const std::string& dir, std::size_t windows, const std::string& chain = "as written") {
   PipelineConfig cfg = paper_config("none");
   ChannelSpec& c = cfg.channels[0];
   c.diagnosis.use_baseline = true;
   c.diagnosis.baseline_windows = 3;
   c.diagnosis.hysteresis_windows = 2;
-  c.chain_doc = {{"note", "as written in the config"}};
+  c.chain_doc = {{"note", chain}};
   c.state_dir = dir;
   Pipeline p(cfg);
   p.start();
@@ -136,5 +136,13 @@ TEST(PipelineEndToEnd, SavedBaselineSurvivesARestartWithoutTeachIn) {
   EXPECT_EQ(second.channel.baseline, "loaded") << second.channel.baseline_note;
   EXPECT_EQ(second.healthy_at, 2U);  // judged from the first window: the verdict after hysteresis
   EXPECT_EQ(second.health, first.health);
+
+  // The chain changed: the file is refused, the channel teaches in again and saves anew.
+  const PersistRun third = run_persisted(dir, 4, "another chain");
+  EXPECT_EQ(third.channel.baseline, "saved");
+  EXPECT_NE(third.channel.baseline_note.find("refused: taught under other config: chain differs (note)"),
+            std::string::npos)
+      << third.channel.baseline_note;
+  EXPECT_EQ(third.healthy_at, 3U);
   std::filesystem::remove_all(dir);
 }
