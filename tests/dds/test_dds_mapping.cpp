@@ -178,6 +178,8 @@ pipeline::StatusSnapshot make_snapshot(std::size_t sources, std::size_t channels
     c.windows = 5;
     c.latency_max_ms = 9.0;
     c.drops.push_back({"ring_overrun_oldest", 42});
+    c.baseline = "teaching";
+    c.baseline_note = "baseline /var/lib/torsion/baseline-ch" + std::to_string(i) + ".json refused: chain differs";
     s.channels.push_back(c);
   }
   return s;
@@ -213,6 +215,10 @@ TEST(DdsMapping, StatusCarriesSourcesChannelsAndDrops) {
   EXPECT_STREQ(st.sources._buffer[1].counters._buffer[0].reason, "model_samples");
   EXPECT_EQ(j["sources"][1]["counters"]["model_samples"], 1001);
   EXPECT_FALSE(j["sources"][1]["drops"].contains("model_samples"));
+  // The persisted baseline's state, and why the channel teaches in.
+  EXPECT_STREQ(st.channels._buffer[1].baseline, "teaching");
+  EXPECT_EQ(j["channels"][1]["baseline"]["state"], "teaching");
+  EXPECT_EQ(j["channels"][1]["baseline"]["note"], "baseline /var/lib/torsion/baseline-ch1.json refused: chain differs");
 }
 
 TEST(DdsMapping, StatusBeyondTheIdlMaximaIsCountedAsTruncated) {
