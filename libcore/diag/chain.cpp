@@ -200,7 +200,18 @@ struct Chain::Impl {
   }
 
   const WindowResult& analyze(std::span<const float> x, const WindowContext& ctx) noexcept;
+  void reset_result(std::size_t samples, const WindowContext& ctx) noexcept;
+  void resolve_rate(const WindowContext& ctx, WindowResult& r) const noexcept;
+  void check_input(std::span<const float> x, WindowResult& r) noexcept;
+  void diagnose_families(const dsp::Band& band, WindowResult& r) noexcept;
+  void order_spectra(std::span<const float> x, WindowResult& r) noexcept;
   std::span<const float> condition(std::span<const float> x, WindowResult& r) noexcept;
+
+  [[nodiscard]] double highest_fundamental_hz() const noexcept {
+    double f_max = 0;
+    for (std::size_t i = 0; i < kFaultKinds; ++i) f_max = std::max(f_max, families.specs[i].fundamental_hz);
+    return f_max;
+  }
   void run_lp(std::span<const float> x, WindowResult& r) noexcept;
   void blank_repairs(int lead, int tail) noexcept;
   void run_med(WindowResult& r) noexcept;
@@ -340,12 +351,12 @@ dsp::Band Chain::Impl::choose_band(std::span<const float> xd, double fs, WindowR
   return band;
 }
 
-const WindowResult& Chain::Impl::analyze(std::span<const float> x, const WindowContext& ctx) noexcept {
-  const auto t0 = Clock::now();
+// A fresh result for the next window; the upstream flags come with the context.
+void Chain::Impl::reset_result(std::size_t samples, const WindowContext& ctx) noexcept {
   WindowResult& r = result;
   r.sequence = ++sequence;
   r.flags = ctx.quality & quality::kUpstreamMask;
-  r.samples = static_cast<std::uint32_t>(std::min<std::size_t>(x.size(), UINT32_MAX));
+  r.samples = static_cast<std::uint32_t>(std::min<std::size_t>(samples, UINT32_MAX));
   r.rms = r.crest_factor = r.kurtosis_raw = r.kurtosis_lp = r.kurtosis_med = 0;
   r.lp_order = r.med_iterations = 0;
   r.band_low_hz = r.band_high_hz = r.band_sk = 0;
@@ -355,10 +366,12 @@ const WindowResult& Chain::Impl::analyze(std::span<const float> x, const WindowC
   r.raw_spectrum.bins = r.envelope_spectrum.bins = 0;
   r.times = StageTimes{};
   residual_n = med_n = 0;
+}
 
-  // Rate and reference speed.
+// The window's rate and reference speed (an angle-sampled window: samples per rev x speed).
+void Chain::Impl::resolve_rate(const WindowContext& ctx, WindowResult& r) const noexcept {
   const double nominal_ref = machine.nominal_reference_hz();
-  double ref = ctx.speed_hz > 0 ? ctx.speed_hz : nominal_ref;
+  const double ref = ctx.speed_hz > 0 ? ctx.speed_hz : nominal_ref;
   double fs = ctx.sample_rate_hz;
   if (!(fs > 0)) fs = (ctx.samples_per_rev > 0 && ref > 0) ? ctx.samples_per_rev * ref : nominal_fs;
   r.sample_rate_hz = fs;
@@ -367,8 +380,10 @@ const WindowResult& Chain::Impl::analyze(std::span<const float> x, const WindowC
   if (!(ref > 0) || !std::isfinite(ref)) r.flags |= quality::kNoSpeed;
   if (ctx.speed_hz > 0 && nominal_ref > 0 && std::abs(ctx.speed_hz - nominal_ref) > 0.2 * nominal_ref)
     r.flags |= quality::kSpeedMismatch;
+}
 
-  // Input checks.
+// Checks that refuse a window: its samples, and whether this rate and speed can show its lines.
+void Chain::Impl::check_input(std::span<const float> x, WindowResult& r) noexcept {
   if (x.size() > max_window) r.flags |= quality::kTooLong;
   switch (dsp::check_signal(x, min_window())) {
     case dsp::Status::kOk: break;
@@ -378,16 +393,53 @@ const WindowResult& Chain::Impl::analyze(std::span<const float> x, const WindowC
     case dsp::Status::kConstant: r.flags |= quality::kConstant; break;
     default: r.flags |= quality::kNonFinite; break;
   }
-  if ((r.flags & quality::kFatalFlags) == 0) {
-    families = expected_families(machine, ref);
-    // The highest fault fundamental must sit well below Nyquist, or the rate is wrong for this machine.
-    double f_max = 0;
-    for (std::size_t i = 0; i < kFaultKinds; ++i) f_max = std::max(f_max, families.specs[i].fundamental_hz);
-    if (!(2 * f_max < 0.5 * fs)) r.flags |= quality::kBadRate;
-    // ... and well above the spectrum's resolution, or the speed is wrong for this window (a
-    // sidecar's shaft_speed_hz of 1e-300 put every line at 0 Hz and read as healthy).
-    if (!(f_max > kMinFundamentalBins * fs / static_cast<double>(fft_size))) r.flags |= quality::kBadRate;
-  }
+  if ((r.flags & quality::kFatalFlags) != 0) return;
+  families = expected_families(machine, r.reference_speed_hz);
+  const double fs = r.sample_rate_hz;
+  // The highest fault fundamental must sit well below Nyquist, or the rate is wrong for this machine.
+  const double f_max = highest_fundamental_hz();
+  if (!(2 * f_max < 0.5 * fs)) r.flags |= quality::kBadRate;
+  // ... and well above the spectrum's resolution, or the speed is wrong for this window (a
+  // sidecar's shaft_speed_hz of 1e-300 put every line at 0 Hz and read as healthy).
+  if (!(f_max > kMinFundamentalBins * fs / static_cast<double>(fft_size))) r.flags |= quality::kBadRate;
+}
+
+// Every family read from the squared-envelope spectrum, then scored and decided.
+void Chain::Impl::diagnose_families(const dsp::Band& band, WindowResult& r) noexcept {
+  const double fs = r.sample_rate_hz;
+  const double max_hz = std::min(band.width() * fs, 0.5 * fs);
+  const SpectrumView view{ses, bin_hz};
+  r.family_count = static_cast<std::uint8_t>(families.count);
+  for (std::size_t i = 0; i < families.count; ++i)
+    r.families[i] = evaluate_family(families.specs[i], view, params.families, r.reference_speed_hz, max_hz,
+                                    floor_scratch, &family_lines[i]);
+  for (std::size_t i = 0; i < kFaultKinds; ++i)
+    if (!r.families[i].evaluated) r.flags |= quality::kNarrowBand;
+  const FaultEvidence evidence = fault_scores(std::span<const FamilyResult>(r.families.data(), families.count),
+                                              std::span<const FamilyLines>(family_lines.data(), families.count),
+                                              nuisance_hz(r), params.classifier, params.families.snr_clip_db,
+                                              bin_hz, line_scratch);
+  r.diagnosis = diagnose(evidence, params.classifier);
+  if (r.flags & quality::kDoubtFlags) r.diagnosis.confidence *= 0.5;
+}
+
+// Order spectra of the (conditioned) raw window and of the envelope, for publishing.
+void Chain::Impl::order_spectra(std::span<const float> x, WindowResult& r) noexcept {
+  const double ref = r.reference_speed_hz;
+  const double bin_order = bin_hz / ref;
+  if (spectrum.amplitude(x, raw_amp) == dsp::Status::kOk)
+    to_order_spectrum(raw_amp, bin_order, params.spectra.raw_max_order, r.raw_spectrum);
+  double env_max = params.spectra.envelope_max_order;
+  if (!(env_max > 0)) env_max = (params.families.harmonics + 1) * highest_fundamental_hz() / ref;
+  to_order_spectrum(ses, bin_order, env_max, r.envelope_spectrum);
+}
+
+const WindowResult& Chain::Impl::analyze(std::span<const float> x, const WindowContext& ctx) noexcept {
+  const auto t0 = Clock::now();
+  WindowResult& r = result;
+  reset_result(x.size(), ctx);
+  resolve_rate(ctx, r);
+  check_input(x, r);
   if (r.flags & quality::kFatalFlags) {
     r.times.total_s = seconds(t0, Clock::now());
     return r;
@@ -415,11 +467,11 @@ const WindowResult& Chain::Impl::analyze(std::span<const float> x, const WindowC
   r.times.med_s = seconds(t2, t3);
 
   const std::span<const float> xd(med_out.data(), med_n);
-  const dsp::Band band = choose_band(xd, fs, r);
+  const dsp::Band band = choose_band(xd, r.sample_rate_hz, r);
   const auto t4 = Clock::now();
   r.times.band_s = seconds(t3, t4);
 
-  bin_hz = fs / static_cast<double>(fft_size);
+  bin_hz = r.sample_rate_hz / static_cast<double>(fft_size);
   if (envelope.squared_envelope_spectrum(xd, ses, band) != dsp::Status::kOk) {
     std::fill(ses.begin(), ses.end(), 0.0f);
     r.flags |= quality::kMedFailed;
@@ -427,34 +479,11 @@ const WindowResult& Chain::Impl::analyze(std::span<const float> x, const WindowC
   const auto t5 = Clock::now();
   r.times.envelope_s = seconds(t4, t5);
 
-  const double max_hz = std::min(band.width() * fs, 0.5 * fs);
-  const SpectrumView view{ses, bin_hz};
-  r.family_count = static_cast<std::uint8_t>(families.count);
-  for (std::size_t i = 0; i < families.count; ++i)
-    r.families[i] = evaluate_family(families.specs[i], view, params.families, ref, max_hz, floor_scratch,
-                                    &family_lines[i]);
-  for (std::size_t i = 0; i < kFaultKinds; ++i)
-    if (!r.families[i].evaluated) r.flags |= quality::kNarrowBand;
-  const FaultEvidence evidence = fault_scores(std::span<const FamilyResult>(r.families.data(), families.count),
-                                   std::span<const FamilyLines>(family_lines.data(), families.count),
-                                   nuisance_hz(r), params.classifier, params.families.snr_clip_db, bin_hz,
-                                   line_scratch);
-  r.diagnosis = diagnose(evidence, params.classifier);
-  if (r.flags & quality::kDoubtFlags) r.diagnosis.confidence *= 0.5;
+  diagnose_families(band, r);
   const auto t6 = Clock::now();
   r.times.families_s = seconds(t5, t6);
 
-  // Order spectra of the raw window and of the envelope.
-  const double bin_order = bin_hz / ref;
-  if (spectrum.amplitude(x, raw_amp) == dsp::Status::kOk)
-    to_order_spectrum(raw_amp, bin_order, params.spectra.raw_max_order, r.raw_spectrum);
-  double env_max = params.spectra.envelope_max_order;
-  if (!(env_max > 0)) {
-    double f_max = 0;
-    for (std::size_t i = 0; i < kFaultKinds; ++i) f_max = std::max(f_max, families.specs[i].fundamental_hz);
-    env_max = (params.families.harmonics + 1) * f_max / ref;
-  }
-  to_order_spectrum(ses, bin_order, env_max, r.envelope_spectrum);
+  order_spectra(x, r);
   const auto t7 = Clock::now();
   r.times.spectra_s = seconds(t6, t7);
   r.times.total_s = seconds(t0, t7);
