@@ -141,4 +141,20 @@ void parse_chain_params(ObjectReader& r, ChainParams& out) {
   r.finish();
 }
 
+void load_chain_params(const std::string& path, ChainParams& out) {
+  config::Problems problems;
+  const auto doc = config::load_document(path, problems);
+  if (problems.empty()) {
+    ObjectReader top(doc, "", problems);
+    if (top.has("chain")) {
+      ObjectReader c = top.object("chain");
+      parse_chain_params(c, out);
+      top.finish();
+    } else {
+      parse_chain_params(top, out);
+    }
+  }
+  problems.throw_if_any(path);
+}
+
 }  // namespace torsion::diag

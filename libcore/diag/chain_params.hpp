@@ -24,6 +24,7 @@
 //   }
 
 #include <cstddef>
+#include <string>
 
 #include "config/json_reader.hpp"
 
@@ -122,5 +123,10 @@ struct ChainParams {
 void validate(const ChainParams& p);
 
 void parse_chain_params(config::ObjectReader& r, ChainParams& out);
+
+// A chain-config file (torsion-analyze --chain-config, the detectability study): a document
+// holding a "chain" object, or the chain object itself, applied over `out`. Throws
+// config::ConfigError with every problem and its pointer.
+void load_chain_params(const std::string& path, ChainParams& out);
 
 }  // namespace torsion::diag

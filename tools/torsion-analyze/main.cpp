@@ -186,20 +186,7 @@ void add_chain_options(Overrides& ov, diag::ChainParams& p) {
 
 // Chain params: the defaults, then --chain-config (a "chain" object, or the object itself).
 void apply_chain_config(const std::string& path, diag::ChainParams& params) {
-  if (path.empty()) return;
-  config::Problems problems;
-  const auto doc = config::load_document(path, problems);
-  if (problems.empty()) {
-    config::ObjectReader top(doc, "", problems);
-    if (top.has("chain")) {
-      config::ObjectReader c = top.object("chain");
-      diag::parse_chain_params(c, params);
-      top.finish();
-    } else {
-      diag::parse_chain_params(top, params);
-    }
-  }
-  problems.throw_if_any(path);
+  if (!path.empty()) diag::load_chain_params(path, params);
 }
 
 // The machine: the sidecar (given, or SIGNAL.json beside it), then the command line.

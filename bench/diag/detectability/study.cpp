@@ -22,19 +22,7 @@ model::FaultKind parse_kind(const std::string& s) {
 // --chain-config: a document holding a "chain" object, or the chain object itself.
 diag::ChainParams load_chain_params(const std::string& path) {
   diag::ChainParams params;
-  config::Problems problems;
-  const auto doc = config::load_document(path, problems);
-  if (problems.empty()) {
-    config::ObjectReader top(doc, "", problems);
-    if (top.has("chain")) {
-      config::ObjectReader c = top.object("chain");
-      diag::parse_chain_params(c, params);
-      top.finish();
-    } else {
-      diag::parse_chain_params(top, params);
-    }
-  }
-  problems.throw_if_any(path);
+  diag::load_chain_params(path, params);
   return params;
 }
 
