@@ -7,6 +7,7 @@ find_package(spdlog REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(CycloneDDS REQUIRED)
+find_package(SQLite3 REQUIRED)   # the trend history (libsqlite3-dev)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)     # Debian 12 ships no CMake config
 pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)

@@ -11,7 +11,8 @@ add_library(torsiond::config ALIAS torsiond_config)
 target_include_directories(torsiond_config PUBLIC ${PROJECT_SOURCE_DIR})
 # The sections other parts own are parsed by their parsers (daemon_config.hpp).
 target_link_libraries(torsiond_config
-  PUBLIC torsion::config torsion_encoder torsion_io torsion_diag torsiond_dds nlohmann_json::nlohmann_json
+  PUBLIC torsion::config torsion_encoder torsion_io torsion_diag torsiond_dds torsiond_history_config
+         nlohmann_json::nlohmann_json
   PRIVATE torsion_warnings)
 
 add_library(torsiond_app STATIC cli.cpp logging.cpp notify.cpp signals.cpp parts.cpp plugin_check.cpp lifecycle.cpp

@@ -190,6 +190,7 @@ DaemonConfig parse_daemon_config(const json& document, Problems& problems) {
   read_list(root, "sources", kMaxSources, cfg.sources, read_source);
   read_list(root, "channels", kMaxChannels, cfg.channels, read_channel);
   read_section(root, "dds", cfg.dds, dds::parse_dds_config);
+  read_section(root, "history", cfg.history, history::parse_history_config);
   root.finish();
   if (root.valid()) cross_check(cfg, problems);
   return cfg;

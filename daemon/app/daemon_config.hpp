@@ -13,6 +13,7 @@
 //   /channels/N/chain      diag::parse_chain_params
 //   /channels/N/diagnosis  diag::parse_health_params
 //   /dds                   dds::parse_dds_config
+//   /history               history::parse_history_config
 // Plugin `options` stay raw JSON: the plugin validates them when it is loaded.
 //
 // Cross-checks: source names unique; channel names unique; a channel's `source` names a source.
@@ -27,6 +28,7 @@
 #include "config/json_reader.hpp"
 #include "daemon/app/channel_processing.hpp"
 #include "daemon/dds/dds_config.hpp"
+#include "daemon/history/history_config.hpp"
 
 namespace torsion::daemon::app {
 
@@ -76,6 +78,7 @@ struct DaemonConfig {
   std::vector<SourceConfig> sources;
   std::vector<ChannelConfig> channels;
   dds::DdsConfig dds;
+  history::HistoryConfig history;  // the trend history in state_dir (docs/history.md)
 
   std::string path;  // the file it was loaded from ("" when parsed from a string)
 

@@ -1,0 +1,146 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "daemon/history/history_reader.hpp"
+
+#include <algorithm>
+
+#include "daemon/history/columns.hpp"
+#include "daemon/history/schema.hpp"
+
+namespace torsion::daemon::history {
+namespace {
+
+// Each field after the four leading ones: its expression in the windows and in the hourly table.
+struct FieldSource {
+  std::string name;
+  std::string in_windows;  // column name or "NULL"
+  std::string in_hourly;
+};
+
+const std::vector<FieldSource>& field_sources() {
+  static const std::vector<FieldSource> sources = [] {
+    std::vector<FieldSource> out;
+    for (const Column& col : columns()) {
+      const std::string c = col.name;
+      switch (col.aggregate) {
+        case Aggregate::none: out.push_back({c, c, "NULL"}); break;
+        case Aggregate::min_mean_max:
+          out.push_back({c, c, c});
+          out.push_back({c + "_min", "NULL", c + "_min"});
+          out.push_back({c + "_max", "NULL", c + "_max"});
+          break;
+        case Aggregate::fault_windows:
+          out.push_back({c, c, "NULL"});
+          out.push_back({c + "_fault_windows", "NULL", c + "_fault_windows"});
+          break;
+        case Aggregate::nonzero:
+          out.push_back({c, c, "NULL"});
+          out.push_back({c + "_nonzero_windows", "NULL", c + "_nonzero_windows"});
+          break;
+      }
+    }
+    return out;
+  }();
+  return sources;
+}
+
+// A column this file does not have (written before it was added) reads as NULL.
+std::string present_or_null(const std::string& expr, const std::vector<std::string>& have, const char* alias) {
+  if (expr == "NULL" || std::find(have.begin(), have.end(), expr) == have.end()) return "NULL";
+  return std::string(alias) + "." + expr;
+}
+
+FieldValue value_of(const Statement& s, int i) {
+  FieldValue v;
+  if (s.is_null(i)) return v;
+  if (s.is_integer(i)) {
+    v.kind = FieldValue::Kind::integer;
+    v.integer = s.integer(i);
+  } else if (s.is_text(i)) {
+    v.kind = FieldValue::Kind::text;
+    v.text = s.text(i);
+  } else {
+    v.kind = FieldValue::Kind::real;
+    v.real = s.real(i);
+  }
+  return v;
+}
+
+}  // namespace
+
+const std::vector<std::string>& trend_fields() {
+  static const std::vector<std::string> fields = [] {
+    std::vector<std::string> out = {"resolution", "t_ns", "channel", "windows"};
+    for (const auto& f : field_sources()) out.push_back(f.name);
+    return out;
+  }();
+  return fields;
+}
+
+HistoryReader::HistoryReader(const std::string& path) : db_(path, Database::Mode::read_only) {
+  version_ = check_for_reading(db_);
+  window_columns_ = table_columns(db_, "windows");
+  hourly_columns_ = table_columns(db_, "hourly");
+}
+
+std::vector<std::string> HistoryReader::channels() {
+  Statement s(db_, "SELECT name FROM channels ORDER BY id");
+  std::vector<std::string> out;
+  while (s.step()) out.emplace_back(s.text(0));
+  return out;
+}
+
+std::string HistoryReader::rows_sql(bool one_channel) {
+  std::string w = "SELECT 'window', w.t_ns, c.name, 1", h = "SELECT 'hour', h.hour_ns, c.name, h.windows";
+  for (const auto& f : field_sources()) {
+    w += ", " + present_or_null(f.in_windows, window_columns_, "w");
+    h += ", " + present_or_null(f.in_hourly, hourly_columns_, "h");
+  }
+  const std::string channel = one_channel ? " AND c.name = ?3" : "";
+  w += " FROM windows w JOIN channels c ON c.id = w.channel_id WHERE w.t_ns >= ?1 AND w.t_ns < ?2" + channel;
+  h += " FROM hourly h JOIN channels c ON c.id = h.channel_id WHERE h.hour_ns >= ?1 AND h.hour_ns < ?2" + channel;
+  return h + " UNION ALL " + w + " ORDER BY 2, 3";
+}
+
+void HistoryReader::bind_query(Statement& s, const TrendQuery& q) {
+  s.bind(1, q.since_ns);
+  s.bind(2, q.until_ns);
+  if (!q.channel.empty()) s.bind(3, std::string_view(q.channel));
+}
+
+std::size_t HistoryReader::rows(const TrendQuery& q, const std::function<void(std::span<const FieldValue>)>& each) {
+  Statement s(db_, rows_sql(!q.channel.empty()));
+  bind_query(s, q);
+  std::vector<FieldValue> values(static_cast<std::size_t>(s.columns()));
+  std::size_t n = 0;
+  while (s.step()) {
+    for (int i = 0; i < s.columns(); ++i) values[static_cast<std::size_t>(i)] = value_of(s, i);
+    each(values);
+    ++n;
+  }
+  return n;
+}
+
+std::vector<TrendEvent> HistoryReader::events(const TrendQuery& q) {
+  std::string sql =
+      "SELECT c.name, e.t_ns, e.kind, e.previous, e.state, e.confidence, e.window_index, e.reason FROM events e "
+      "JOIN channels c ON c.id = e.channel_id WHERE e.t_ns >= ?1 AND e.t_ns < ?2";
+  if (!q.channel.empty()) sql += " AND c.name = ?3";
+  Statement s(db_, sql + " ORDER BY e.t_ns, c.name");
+  bind_query(s, q);
+  std::vector<TrendEvent> out;
+  while (s.step()) {
+    TrendEvent e;
+    e.channel = s.text(0);
+    e.t_ns = s.integer(1);
+    e.kind = s.text(2);
+    e.previous = s.text(3);
+    e.state = s.text(4);
+    if (!s.is_null(5)) e.confidence = s.real(5);
+    e.window_index = s.integer(6);
+    e.reason = s.text(7);
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+}  // namespace torsion::daemon::history
