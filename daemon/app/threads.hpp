@@ -12,9 +12,10 @@
 // | acq/<source>   | 1 per source   | pipeline::Pipeline  | plugin read loop → per-channel SPSC rings              |
 // | ana/<channel>  | 1 per channel  | pipeline::Pipeline  | window scheduler → diag::Chain → result ring           |
 // | dds-pub        | 1              | dds::Publisher      | drains the result ring, writes topics, Status per period |
+// | history        | 0 or 1         | history::HistoryWriter | history queues → history.sqlite, data aging (docs/history.md) |
 // | (Cyclone DDS)  | ~5             | dds_create_participant | recv, recvUC, tev, gc, dq.builtins: the DDS stack's own |
 //
-// Only the rings cross threads; the main thread reads counters (atomics) and nothing else.
+// Only the rings (and the history queues, also SPSC rings) cross threads; the main thread reads counters (atomics) and nothing else.
 
 #include <string_view>
 
@@ -32,6 +33,7 @@ inline constexpr ThreadRow kThreadTable[] = {
     {"acq/", "1 per source", "daemon/pipeline", "plugin read loop into per-channel SPSC rings"},
     {"ana/", "1 per channel", "daemon/pipeline", "window scheduler, diagnostic chain, result ring"},
     {"dds-pub", "1", "daemon/dds", "result ring to DDS topics; Status every status period"},
+    {"history", "0 or 1", "daemon/history", "history queues to history.sqlite; data aging"},
     {"(cyclone)", "~5", "Cyclone DDS", "the DDS stack's own receive, event and GC threads"},
 };
 

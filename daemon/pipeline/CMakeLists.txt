@@ -23,5 +23,6 @@ add_library(torsiond::pipeline ALIAS torsiond_pipeline)
 target_include_directories(torsiond_pipeline PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(torsiond_pipeline
   PUBLIC torsiond_plugin_loader torsion_source torsion_config torsion_io torsion_encoder torsion_diag torsiond_config
+         torsiond_history
          nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE spdlog::spdlog ${CMAKE_DL_LIBS} torsion_warnings)

@@ -28,9 +28,9 @@ void name_thread(const std::string& channel) noexcept {
 
 ChannelAnalysis::ChannelAnalysis(std::size_t index, const ChannelSpec& spec, const std::string& source_name,
                                  ChannelLink& link, ResultRing& results, const AnalyzerFactory& factory,
-                                 double sample_rate_hz, const Timing& timing)
+                                 double sample_rate_hz, const Timing& timing, history::HistoryWriter* history)
     : index_(index), name_(spec.name), source_name_(source_name), spec_(spec), link_(link), results_(results),
-      timing_(timing), input_(spec.input) {
+      history_(history), timing_(timing), input_(spec.input) {
   const std::string where = spec.pointer + " (channel '" + spec.name + "')";
   try {
     if (input_ == ChannelInput::encoder_ticks) {
@@ -169,6 +169,7 @@ void ChannelAnalysis::window_ready(std::int64_t popped) noexcept {
     r.alarm.alarm_index = alarms_.load(std::memory_order_relaxed);
   }
   if (!results_.push(index_, r)) bump(result_drops_);
+  if (history_ != nullptr) (void)history_->push(index_, history::make_history_row(r));  // a full queue counts it
   bump(windows_);
   health_.store(analyzer_->health(), std::memory_order_relaxed);
   latency_last_ms_.store(r.latency_ms, std::memory_order_relaxed);
@@ -233,6 +234,10 @@ ChannelStatus ChannelAnalysis::status() const {
       {"encoder_extra_edge", extra_edges_.load(std::memory_order_relaxed)},
       {"encoder_outlier", outliers_.load(std::memory_order_relaxed)},
   };
+  if (history_ != nullptr) {
+    c.drops.push_back({"history_queue_full", history_->dropped(index_)});
+    c.drops.push_back({"history_write_failed", history_->failed(index_)});
+  }
   return c;
 }
 

@@ -3,7 +3,8 @@
 // One analysis thread per channel ("ana/<channel>", daemon/app/threads.hpp): drains the channel's
 // sample ring, turns encoder ticks into angle-domain IAS (eq. 40, encoder::IasFromTicks; losses
 // become mark_gap() so the angle index stays true), cuts windows (io::WindowScheduler, gap policy
-// from the config), runs the WindowAnalyzer and pushes an AnalysisRecord into the result ring.
+// from the config), runs the WindowAnalyzer and pushes an AnalysisRecord into the result ring, and
+// a history row into the history writer's queue when there is one (docs/history.md).
 // Hot path: no allocation, lock or log; every defect is counted.
 
 #include <atomic>
@@ -13,6 +14,7 @@
 #include <thread>
 #include <vector>
 
+#include "daemon/history/history_writer.hpp"
 #include "daemon/pipeline/channel_link.hpp"
 #include "daemon/pipeline/pipeline_config.hpp"
 #include "daemon/pipeline/result_ring.hpp"
@@ -26,10 +28,12 @@ namespace torsion::daemon::pipeline {
 class ChannelAnalysis {
  public:
   // `sample_rate_hz`: the source's nominal rate for IAS input (time-sampled); ignored for encoder
-  // input (angle-sampled, R samples per revolution). Throws with the channel's pointer when the
-  // window or encoder config cannot work.
+  // input (angle-sampled, R samples per revolution). `history`: where each window's row goes (null:
+  // nowhere), pushed as channel `index`. Throws with the channel's pointer when the window or
+  // encoder config cannot work.
   ChannelAnalysis(std::size_t index, const ChannelSpec& spec, const std::string& source_name, ChannelLink& link,
-                  ResultRing& results, const AnalyzerFactory& factory, double sample_rate_hz, const Timing& timing);
+                  ResultRing& results, const AnalyzerFactory& factory, double sample_rate_hz, const Timing& timing,
+                  history::HistoryWriter* history = nullptr);
   ~ChannelAnalysis();
   ChannelAnalysis(const ChannelAnalysis&) = delete;
   ChannelAnalysis& operator=(const ChannelAnalysis&) = delete;
@@ -57,6 +61,7 @@ class ChannelAnalysis {
   const ChannelSpec& spec_;
   ChannelLink& link_;
   ResultRing& results_;
+  history::HistoryWriter* history_;
   Timing timing_;
   ChannelInput input_;
   double sample_rate_hz_ = 0.0;

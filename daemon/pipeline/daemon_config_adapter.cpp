@@ -12,6 +12,7 @@ PipelineConfig from_daemon_config(const app::DaemonConfig& cfg) {
   out.plugin_dir = cfg.plugin_dir;
   out.data_dir = default_data_dir();
   out.state_dir = cfg.state_dir;
+  out.history = cfg.history;
   for (std::size_t i = 0; i < cfg.sources.size(); ++i) {
     SourceSpec s;
     s.name = cfg.sources[i].name;

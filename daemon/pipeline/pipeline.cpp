@@ -74,6 +74,7 @@ Pipeline::Pipeline(PipelineConfig cfg, AnalyzerFactory factory) : cfg_(std::move
   }
 
   // 2. Channels: check against what each source declares, build links and analysis.
+  open_history();
   results_ = std::make_unique<ResultRing>(cfg_.channels.size(), cfg_.timing.result_ring_capacity);
   std::vector<std::vector<ChannelLink*>> routes(cfg_.sources.size());
   for (std::size_t s = 0; s < cfg_.sources.size(); ++s)
@@ -128,7 +129,7 @@ Pipeline::Pipeline(PipelineConfig cfg, AnalyzerFactory factory) : cfg_(std::move
     else routes[ch.source][ch.source_channel] = &link;
     try {
       channels_.push_back(std::make_unique<ChannelAnalysis>(c, ch, cfg_.sources[ch.source].name, link, *results_,
-                                                            factory, rate_hz, cfg_.timing));
+                                                            factory, rate_hz, cfg_.timing, history_.get()));
     } catch (const std::exception& e) {
       problems.add(ch.pointer, e.what());
     }
@@ -144,10 +145,28 @@ Pipeline::Pipeline(PipelineConfig cfg, AnalyzerFactory factory) : cfg_(std::move
 
 Pipeline::~Pipeline() { stop(); }
 
+void Pipeline::open_history() noexcept {
+  if (!cfg_.history.enabled || cfg_.state_dir.empty()) return;
+  try {
+    std::vector<std::string> names;
+    for (const ChannelSpec& ch : cfg_.channels) names.push_back(ch.name);
+    history_ = std::make_unique<history::HistoryWriter>(cfg_.state_dir, cfg_.history, names);
+    spdlog::info("history: {} (every window for {} days, then hourly aggregates for {} months)", history_->path(),
+                 cfg_.history.full_resolution_days, cfg_.history.aggregate_months);
+  } catch (const std::exception& e) {
+    history_.reset();
+    try {
+      spdlog::error("history disabled, the channels run without it: {}", e.what());
+    } catch (...) {
+    }
+  }
+}
+
 void Pipeline::start() {
   if (started_) return;
   started_ = true;
   started_steady_ns_ = steady_ns();
+  if (history_) history_->start();
   for (auto& c : channels_) c->start();
   for (auto& s : sources_) s->start();
   spdlog::info("pipeline started: {} source(s), {} channel(s), plugins from {}", sources_.size(), channels_.size(),
@@ -161,6 +180,7 @@ void Pipeline::stop() noexcept {
   for (auto& s : sources_) s->join();
   for (auto& c : channels_) c->request_stop();
   for (auto& c : channels_) c->join();
+  if (history_) history_->stop();  // after the channels: it writes what they queued last
   try {
     spdlog::info("pipeline stopped");
   } catch (...) {

@@ -4,6 +4,7 @@
 //
 //   plugin read() ──acq/<source>──► SpscRing<io::Sample> per channel ──ana/<channel>──► IasFromTicks
 //   ──► WindowScheduler ──► diag::Chain ──► diag::HealthMonitor ──► ResultRing ──► (dds-pub)
+//                                                                   └─► history queue ──► history.sqlite
 //
 // Threads (daemon/app/threads.hpp): one acquisition thread per source, one analysis thread per
 // channel. Only the rings cross threads; status() reads atomics. docs/architecture.md has the
@@ -14,7 +15,8 @@
 // and channel problems are thrown together as one config::ConfigError. A plugin that cannot be
 // *loaded or created* for any other reason (missing file, ABI mismatch, exception in create, device
 // error) does not stop the daemon: it is logged, its source and channels report state `failed`,
-// and every other source and channel runs.
+// and every other source and channel runs. The same holds for the trend history
+// (docs/history.md): a database that cannot be opened is logged and the channels run without it.
 
 #include <cstddef>
 #include <cstdint>
@@ -22,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "daemon/history/history_writer.hpp"
 #include "daemon/pipeline/pipeline_config.hpp"
 #include "daemon/pipeline/result_ring.hpp"
 #include "daemon/pipeline/status.hpp"
@@ -61,8 +64,11 @@ class Pipeline {
   [[nodiscard]] const PipelineConfig& config() const noexcept { return cfg_; }
 
  private:
+  void open_history() noexcept;
+
   PipelineConfig cfg_;
   std::unique_ptr<ResultRing> results_;
+  std::unique_ptr<history::HistoryWriter> history_;  // null: no state_dir, disabled, or failed to open
   std::vector<std::unique_ptr<ChannelLink>> links_;
   std::vector<std::unique_ptr<Acquisition>> sources_;
   std::vector<std::unique_ptr<ChannelAnalysis>> channels_;

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "daemon/app/channel_processing.hpp"
+#include "daemon/history/history_config.hpp"
 
 namespace torsion::daemon::app {
 struct DaemonConfig;
@@ -58,6 +59,7 @@ struct PipelineConfig {
   std::string state_dir;   // DaemonConfig::state_dir (also copied into each ChannelSpec)
   std::vector<SourceSpec> sources;
   std::vector<ChannelSpec> channels;
+  history::HistoryConfig history;  // kept in state_dir when enabled and state_dir is set
   Timing timing;
 };
 
