@@ -1,4 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
-foreach(tool torsion-sim torsion-analyze torsion-sub torsion-canplay)
+add_subdirectory(common)
+foreach(tool torsion-sim torsion-analyze torsion-sub torsion-canplay torsion-trend)
   add_subdirectory(${tool})
 endforeach()

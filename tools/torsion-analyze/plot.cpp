@@ -1,55 +1,24 @@
 // SPDX-License-Identifier: Apache-2.0
-// Figures of the paper's kinds through gnuplot (Debian: gnuplot-nox): data files and a script are
-// written into the directory, then gnuplot renders SVGs from them.
-#include <cstdlib>
+// Figures of the paper's kinds through gnuplot (tools/common/gnuplot.hpp): data files and a script
+// are written into the directory, then gnuplot renders SVGs from them.
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <string>
 
+#include "gnuplot.hpp"
 #include "report.hpp"
 
 namespace torsion::analyze {
 
-namespace {
-
-bool gnuplot_available() {
-  const char* path = std::getenv("PATH");
-  if (path == nullptr) return false;
-  std::string p(path);
-  std::size_t i = 0;
-  while (i <= p.size()) {
-    std::size_t j = p.find(':', i);
-    if (j == std::string::npos) j = p.size();
-    const std::filesystem::path cand = std::filesystem::path(p.substr(i, j - i)) / "gnuplot";
-    std::error_code ec;
-    if (!p.substr(i, j - i).empty() && std::filesystem::exists(cand, ec)) return true;
-    i = j + 1;
-  }
-  return false;
-}
-
-void write_or_throw(const std::filesystem::path& f, const std::string& text) {
-  std::ofstream o(f);
-  o << text;
-  if (!o) throw std::runtime_error("cannot write " + f.string());
-}
-
-std::string quote_path(const std::filesystem::path& p) {
-  std::string s = p.string(), out = "'";
-  for (char c : s) out += (c == '\'') ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-}  // namespace
+using tools::gnuplot::quote_path;
+using tools::gnuplot::write_or_throw;
 
 std::string write_plots(const std::string& dir_s, std::span<const float> window, const diag::Chain& chain,
                         const diag::WindowResult& r) {
   namespace fs = std::filesystem;
   const fs::path dir(dir_s);
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw std::runtime_error("cannot create plot directory " + dir.string() + ": " + ec.message());
+  tools::gnuplot::make_plot_dir(dir);
   const double rate = r.sample_rate_hz;
   const auto lp = chain.lp_residual();
   const auto med = chain.med_output();
@@ -107,12 +76,8 @@ std::string write_plots(const std::string& dir_s, std::span<const float> window,
   script += "set logscale y\n";
   script += "plot " + quote_path(dir / "order.dat") + " using 1:($2 > 0 ? $2 : NaN) with lines lc rgb '#333333'\n";
   write_or_throw(dir / "figures.gp", script);
-  if (!gnuplot_available())
-    return "gnuplot not found in PATH (Debian: apt install gnuplot-nox): wrote data and " +
-           (dir / "figures.gp").string() + " but no figures";
-  const std::string cmd = "gnuplot " + quote_path(dir / "figures.gp") + " 2>" + quote_path(dir / "gnuplot.log");
-  const int rc = std::system(cmd.c_str());
-  if (rc != 0) return "gnuplot failed (see " + (dir / "gnuplot.log").string() + ")";
+  const tools::gnuplot::Rendered rendered = tools::gnuplot::render(dir, dir / "figures.gp");
+  if (!rendered.ok) return rendered.message;
   return "wrote " + (dir / "waveform.svg").string() + ", envelope_spectrum.svg, order_spectrum.svg";
 }
 
