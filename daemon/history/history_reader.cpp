@@ -51,16 +51,21 @@ std::string present_or_null(const std::string& expr, const std::vector<std::stri
 
 FieldValue value_of(const Statement& s, int i) {
   FieldValue v;
-  if (s.is_null(i)) return v;
-  if (s.is_integer(i)) {
-    v.kind = FieldValue::Kind::integer;
-    v.integer = s.integer(i);
-  } else if (s.is_text(i)) {
-    v.kind = FieldValue::Kind::text;
-    v.text = s.text(i);
-  } else {
-    v.kind = FieldValue::Kind::real;
-    v.real = s.real(i);
+  switch (s.type(i)) {
+    case Statement::Type::integer:
+      v.kind = FieldValue::Kind::integer;
+      v.integer = s.integer(i);
+      break;
+    case Statement::Type::real:
+      v.kind = FieldValue::Kind::real;
+      v.real = s.real(i);
+      break;
+    case Statement::Type::text:
+      v.kind = FieldValue::Kind::text;
+      v.text = s.text(i);
+      break;
+    case Statement::Type::blob:
+    case Statement::Type::null: break;
   }
   return v;
 }
@@ -89,16 +94,17 @@ std::vector<std::string> HistoryReader::channels() {
   return out;
 }
 
-std::string HistoryReader::rows_sql(bool one_channel) {
-  std::string w = "SELECT 'window', w.t_ns, c.name, 1", h = "SELECT 'hour', h.hour_ns, c.name, h.windows";
-  for (const auto& f : field_sources()) {
-    w += ", " + present_or_null(f.in_windows, window_columns_, "w");
-    h += ", " + present_or_null(f.in_hourly, hourly_columns_, "h");
-  }
-  const std::string channel = one_channel ? " AND c.name = ?3" : "";
-  w += " FROM windows w JOIN channels c ON c.id = w.channel_id WHERE w.t_ns >= ?1 AND w.t_ns < ?2" + channel;
-  h += " FROM hourly h JOIN channels c ON c.id = h.channel_id WHERE h.hour_ns >= ?1 AND h.hour_ns < ?2" + channel;
-  return h + " UNION ALL " + w + " ORDER BY 2, 3";
+std::string HistoryReader::rows_sql(bool hourly, bool one_channel) {
+  std::string sql = hourly ? "SELECT 'hour', h.hour_ns, c.name, h.windows" : "SELECT 'window', w.t_ns, c.name, 1";
+  for (const auto& f : field_sources())
+    sql += ", " + (hourly ? present_or_null(f.in_hourly, hourly_columns_, "h")
+                          : present_or_null(f.in_windows, window_columns_, "w"));
+  const std::string t = hourly ? "h.hour_ns" : "w.t_ns";
+  sql += hourly ? " FROM hourly h JOIN channels c ON c.id = h.channel_id"
+                : " FROM windows w JOIN channels c ON c.id = w.channel_id";
+  sql += " WHERE " + t + " >= ?1 AND " + t + " < ?2";
+  // One channel: the (channel_id, time) index yields the rows in time order, no sort.
+  return sql + (one_channel ? " AND c.name = ?3 ORDER BY " + t : " ORDER BY " + t + ", c.name");
 }
 
 void HistoryReader::bind_query(Statement& s, const TrendQuery& q) {
@@ -107,15 +113,24 @@ void HistoryReader::bind_query(Statement& s, const TrendQuery& q) {
   if (!q.channel.empty()) s.bind(3, std::string_view(q.channel));
 }
 
+// The hourly rows and the windows, each in time order, merged (a UNION ALL with one ORDER BY
+// would sort the whole range in a temporary b-tree first).
 std::size_t HistoryReader::rows(const TrendQuery& q, const std::function<void(std::span<const FieldValue>)>& each) {
-  Statement s(db_, rows_sql(!q.channel.empty()));
-  bind_query(s, q);
-  std::vector<FieldValue> values(static_cast<std::size_t>(s.columns()));
+  Statement hours(db_, rows_sql(true, !q.channel.empty()));
+  Statement windows(db_, rows_sql(false, !q.channel.empty()));
+  bind_query(hours, q);
+  bind_query(windows, q);
+  bool have_hour = hours.step(), have_window = windows.step();
+  std::vector<FieldValue> values(static_cast<std::size_t>(windows.columns()));
   std::size_t n = 0;
-  while (s.step()) {
+  while (have_hour || have_window) {
+    const bool hour_first = have_hour && (!have_window || hours.integer(1) < windows.integer(1) ||
+                                          (hours.integer(1) == windows.integer(1) && hours.text(2) <= windows.text(2)));
+    Statement& s = hour_first ? hours : windows;
     for (int i = 0; i < s.columns(); ++i) values[static_cast<std::size_t>(i)] = value_of(s, i);
     each(values);
     ++n;
+    (hour_first ? have_hour : have_window) = s.step();
   }
   return n;
 }

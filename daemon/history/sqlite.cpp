@@ -92,6 +92,16 @@ void Statement::reset() noexcept { sqlite3_reset(stmt_); }
 
 int Statement::columns() const noexcept { return sqlite3_column_count(stmt_); }
 const char* Statement::column_name(int i) const noexcept { return sqlite3_column_name(stmt_, i); }
+Statement::Type Statement::type(int i) const noexcept {
+  switch (sqlite3_column_type(stmt_, i)) {
+    case SQLITE_INTEGER: return Type::integer;
+    case SQLITE_FLOAT: return Type::real;
+    case SQLITE_TEXT: return Type::text;
+    case SQLITE_BLOB: return Type::blob;
+    default: return Type::null;
+  }
+}
+
 bool Statement::is_null(int i) const noexcept { return sqlite3_column_type(stmt_, i) == SQLITE_NULL; }
 bool Statement::is_integer(int i) const noexcept { return sqlite3_column_type(stmt_, i) == SQLITE_INTEGER; }
 bool Statement::is_text(int i) const noexcept { return sqlite3_column_type(stmt_, i) == SQLITE_TEXT; }

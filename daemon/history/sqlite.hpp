@@ -62,6 +62,8 @@ class Statement {
 
   [[nodiscard]] int columns() const noexcept;
   [[nodiscard]] const char* column_name(int i) const noexcept;
+  enum class Type : std::uint8_t { integer, real, text, blob, null };
+  [[nodiscard]] Type type(int i) const noexcept;
   [[nodiscard]] bool is_null(int i) const noexcept;
   [[nodiscard]] bool is_integer(int i) const noexcept;
   [[nodiscard]] bool is_text(int i) const noexcept;

@@ -48,6 +48,13 @@ std::string event_marks(const std::vector<daemon::history::TrendEvent>& events, 
   return s;
 }
 
+// Time ticks that suit the span: seconds for minutes, hours for a day or two, dates beyond.
+std::string time_format(const std::vector<double>& t_s) {
+  const double span = t_s.empty() ? 0.0 : t_s.back() - t_s.front();
+  const char* format = span < 900 ? "%H:%M:%S" : span < 2 * 86400 ? "%H:%M" : "%m-%d\\n%H:%M";
+  return std::string("set format x \"") + format + "\"\n";
+}
+
 std::string figure(const fs::path& svg, const fs::path& data, const std::string& title, const std::string& ylabel,
                    const std::vector<std::pair<int, std::string>>& lines) {
   static const char* kColours[] = {"#d62728", "#1f77b4", "#2ca02c"};
@@ -81,7 +88,7 @@ TrendPlot::Result TrendPlot::write(const std::string& dir_s, const std::vector<d
   tools::gnuplot::make_plot_dir(dir);
   if (channels_.empty()) return {false, "no rows in the selected range: nothing to plot"};
   std::string script = "set terminal svg size 1100,500 dynamic noenhanced background rgb 'white'\n";
-  script += "set xdata time\nset timefmt '%s'\nset format x '%m-%d\\n%H:%M'\nset xlabel 'time (UTC)'\n";
+  script += "set xdata time\nset timefmt '%s'\nset xlabel 'time (UTC)'\n";
   script += "set key outside right top\nset grid\nset datafile missing 'NaN'\n";
   std::string written;
   for (const auto& [name, c] : channels_) {
@@ -98,7 +105,7 @@ TrendPlot::Result TrendPlot::write(const std::string& dir_s, const std::vector<d
       o << '\n';
     }
     if (!o) throw std::runtime_error("cannot write " + data.string());
-    script += "unset arrow\nunset label\n" + event_marks(events, name);
+    script += "unset arrow\nunset label\n" + time_format(c.t_s) + event_marks(events, name);
     script += figure(dir / (name + "-scores.svg"), data, "Fault scores, channel " + name, "score (dB)",
                      {{2, "inner race"}, {3, "outer race"}, {4, "ball"}});
     script += figure(dir / (name + "-kurtosis.svg"), data, "Kurtosis, channel " + name, "kurtosis",
