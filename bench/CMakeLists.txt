@@ -6,6 +6,6 @@ function(torsion_add_benchmark name)
   target_link_libraries(${name} PRIVATE ${B_LIBS} benchmark::benchmark torsion_warnings)
 endfunction()
 
-foreach(part model encoder dsp diag io daemon dds)
+foreach(part model encoder dsp diag io daemon dds history)
   add_subdirectory(${part})
 endforeach()
