@@ -8,6 +8,7 @@
 //
 //   build/bench/history/bench_history_month --benchmark_filter=BM_HistoryMonth/30/  # the month (~5 min)
 //   build/bench/history/bench_history_month --benchmark_filter=BM_HistoryMonth/2/ # 2 days, a quick look
+//   TORSION_BENCH_HISTORY_DIR=DIR ... --benchmark_filter=BM_HistoryQuery          # the query again, on DIR
 //
 // Counters: db_MiB (file + WAL) after the month and at day 7, 14 and 21; write_p50_us /
 // write_p99_us / write_max_us per window over the month (aging and checkpoints included), and
@@ -138,6 +139,28 @@ void BM_HistoryMonth(benchmark::State& state) {
   if (keep == nullptr) std::filesystem::remove_all(dir);
 }
 BENCHMARK(BM_HistoryMonth)->Arg(30)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond);
+
+// The query alone, over the database BM_HistoryMonth left in TORSION_BENCH_HISTORY_DIR.
+void BM_HistoryQuery(benchmark::State& state) {
+  const char* dir = std::getenv("TORSION_BENCH_HISTORY_DIR");
+  if (dir == nullptr || !std::filesystem::exists(history::history_path(dir))) {
+    state.SkipWithError("set TORSION_BENCH_HISTORY_DIR to a directory BM_HistoryMonth wrote");
+    return;
+  }
+  std::size_t rows = 0;
+  double cpu = 0;
+  for (auto _ : state) {
+    const double cpu0 = cpu_ms();
+    history::HistoryReader reader(history::history_path(dir));
+    history::TrendQuery q;
+    q.channel = "carrier";
+    rows = reader.rows(q, [](std::span<const history::FieldValue> v) { benchmark::DoNotOptimize(v.data()); });
+    cpu += cpu_ms() - cpu0;
+  }
+  state.counters["query_rows"] = static_cast<double>(rows);
+  state.counters["query_cpu_ms"] = cpu / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_HistoryQuery)->Iterations(5)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

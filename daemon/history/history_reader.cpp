@@ -83,6 +83,7 @@ const std::vector<std::string>& trend_fields() {
 
 HistoryReader::HistoryReader(const std::string& path) : db_(path, Database::Mode::read_only) {
   version_ = check_for_reading(db_);
+  db_.exec("PRAGMA mmap_size = 268435456");  // a month of windows is ~60 MiB: read it mapped, not copied
   window_columns_ = table_columns(db_, "windows");
   hourly_columns_ = table_columns(db_, "hourly");
 }
@@ -94,11 +95,19 @@ std::vector<std::string> HistoryReader::channels() {
   return out;
 }
 
-std::string HistoryReader::rows_sql(bool hourly, bool one_channel) {
+// Selects only the fields the table has; `slots` says where each selected column goes in the
+// row (the others stay NULL).
+std::string HistoryReader::rows_sql(bool hourly, bool one_channel, std::vector<std::size_t>& slots) {
   std::string sql = hourly ? "SELECT 'hour', h.hour_ns, c.name, h.windows" : "SELECT 'window', w.t_ns, c.name, 1";
-  for (const auto& f : field_sources())
-    sql += ", " + (hourly ? present_or_null(f.in_hourly, hourly_columns_, "h")
-                          : present_or_null(f.in_windows, window_columns_, "w"));
+  slots = {0, 1, 2, 3};
+  const auto& sources = field_sources();
+  for (std::size_t i = 0; i < sources.size(); ++i) {
+    const std::string expr = hourly ? present_or_null(sources[i].in_hourly, hourly_columns_, "h")
+                                    : present_or_null(sources[i].in_windows, window_columns_, "w");
+    if (expr == "NULL") continue;
+    sql += ", " + expr;
+    slots.push_back(4 + i);
+  }
   const std::string t = hourly ? "h.hour_ns" : "w.t_ns";
   sql += hourly ? " FROM hourly h JOIN channels c ON c.id = h.channel_id"
                 : " FROM windows w JOIN channels c ON c.id = w.channel_id";
@@ -116,18 +125,21 @@ void HistoryReader::bind_query(Statement& s, const TrendQuery& q) {
 // The hourly rows and the windows, each in time order, merged (a UNION ALL with one ORDER BY
 // would sort the whole range in a temporary b-tree first).
 std::size_t HistoryReader::rows(const TrendQuery& q, const std::function<void(std::span<const FieldValue>)>& each) {
-  Statement hours(db_, rows_sql(true, !q.channel.empty()));
-  Statement windows(db_, rows_sql(false, !q.channel.empty()));
+  std::vector<std::size_t> hour_slots, window_slots;
+  Statement hours(db_, rows_sql(true, !q.channel.empty(), hour_slots));
+  Statement windows(db_, rows_sql(false, !q.channel.empty(), window_slots));
   bind_query(hours, q);
   bind_query(windows, q);
   bool have_hour = hours.step(), have_window = windows.step();
-  std::vector<FieldValue> values(static_cast<std::size_t>(windows.columns()));
+  std::vector<FieldValue> values(trend_fields().size());
   std::size_t n = 0;
   while (have_hour || have_window) {
     const bool hour_first = have_hour && (!have_window || hours.integer(1) < windows.integer(1) ||
                                           (hours.integer(1) == windows.integer(1) && hours.text(2) <= windows.text(2)));
     Statement& s = hour_first ? hours : windows;
-    for (int i = 0; i < s.columns(); ++i) values[static_cast<std::size_t>(i)] = value_of(s, i);
+    const std::vector<std::size_t>& slots = hour_first ? hour_slots : window_slots;
+    std::fill(values.begin(), values.end(), FieldValue{});
+    for (std::size_t i = 0; i < slots.size(); ++i) values[slots[i]] = value_of(s, static_cast<int>(i));
     each(values);
     ++n;
     (hour_first ? have_hour : have_window) = s.step();

@@ -67,10 +67,50 @@ std::string figure(const fs::path& svg, const fs::path& data, const std::string&
   return s + "\n";
 }
 
+// More rows than a figure can show (a week of windows is 400,000): the time axis is cut into
+// kMaxPoints equal spans and the rows in one span merged into a point: their maximum for scores
+// and kurtosis (a peak stays visible), their mean for the speed and the time. Aged hours, sparser
+// than a span, stay as they are.
+constexpr std::size_t kMaxPoints = 3000;
+
+template <std::size_t N>
+void merge_into(std::array<double, N>& point, const std::array<double, N>& row, std::size_t& speeds) {
+  for (std::size_t i = 0; i + 1 < N; ++i)
+    if (std::isfinite(row[i])) point[i] = std::isfinite(point[i]) ? std::max(point[i], row[i]) : row[i];
+  if (std::isfinite(row[N - 1])) {
+    point[N - 1] = (speeds == 0 ? 0.0 : point[N - 1]) + row[N - 1];
+    ++speeds;
+  }
+}
+
+template <std::size_t N>
+void decimate(std::vector<double>& t_s, std::vector<std::array<double, N>>& values) {
+  if (t_s.size() <= kMaxPoints) return;
+  const double span = (t_s.back() - t_s.front()) / static_cast<double>(kMaxPoints);
+  std::size_t out = 0;
+  for (std::size_t first = 0; first < t_s.size(); ++out) {
+    const double end = t_s.front() + span * (std::floor((t_s[first] - t_s.front()) / span) + 1.0);
+    std::array<double, N> point;
+    point.fill(std::nan(""));
+    double t = 0;
+    std::size_t rows = 0, speeds = 0;
+    for (; first < t_s.size() && (t_s[first] < end || rows == 0); ++first, ++rows) {
+      t += t_s[first];
+      merge_into(point, values[first], speeds);
+    }
+    if (speeds > 0) point[N - 1] /= static_cast<double>(speeds);
+    t_s[out] = t / static_cast<double>(rows);
+    values[out] = point;
+  }
+  t_s.resize(out);
+  values.resize(out);
+}
+
 }  // namespace
 
 TrendPlot::TrendPlot() {
   for (std::size_t i = 0; i < kSeries; ++i) field_index_[i] = field(kSeriesFields[i]);
+  for (std::size_t i = 0; i + 1 < kSeries; ++i) max_index_[i] = field(std::string(kSeriesFields[i]) + "_max");
   channel_index_ = field("channel");
   time_index_ = field("t_ns");
 }
@@ -80,6 +120,8 @@ void TrendPlot::add(std::span<const FieldValue> values) {
   c.t_s.push_back(static_cast<double>(values[time_index_].integer) * 1e-9);
   std::array<double, kSeries> row{};
   for (std::size_t i = 0; i < kSeries; ++i) row[i] = number(values[field_index_[i]]);
+  for (std::size_t i = 0; i + 1 < kSeries; ++i)  // an aged hour: its maximum, as merged points show
+    if (values[max_index_[i]].kind != FieldValue::Kind::null) row[i] = number(values[max_index_[i]]);
   c.values.push_back(row);
 }
 
@@ -91,7 +133,8 @@ TrendPlot::Result TrendPlot::write(const std::string& dir_s, const std::vector<d
   script += "set xdata time\nset timefmt '%s'\nset xlabel 'time (UTC)'\n";
   script += "set key outside right top\nset grid\nset datafile missing 'NaN'\n";
   std::string written;
-  for (const auto& [name, c] : channels_) {
+  for (auto [name, c] : channels_) {  // a copy: decimated for the figure
+    decimate(c.t_s, c.values);
     const fs::path data = dir / (name + ".dat");
     std::ofstream o(data);
     char cell[32];

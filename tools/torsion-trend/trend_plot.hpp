@@ -2,7 +2,9 @@
 #pragma once
 // torsion-trend --plot DIR: per channel, SVG trends of the three fault scores, the kurtosis
 // stages and the speed over time, with each event marked by a vertical line (red: a health change
-// to a fault, green: back to healthy, grey: a daemon start). An aged hour is drawn at its mean.
+// to a fault, green: back to healthy, grey: a daemon start). Scores and kurtosis of an aged hour
+// are drawn at the hour's maximum; beyond 3000 rows per channel, rows close in time are merged
+// into one point, again their maximum (the speed: the mean), so a peak is never averaged away.
 // Data files and the gnuplot script go into DIR beside the figures (tools/common/gnuplot.hpp).
 
 #include <array>
@@ -34,6 +36,7 @@ class TrendPlot {
     std::vector<std::array<double, kSeries>> values;
   };
   std::array<std::size_t, kSeries> field_index_{};
+  std::array<std::size_t, kSeries - 1> max_index_{};  // <field>_max of the scores and kurtosis
   std::size_t channel_index_ = 0;
   std::size_t time_index_ = 0;
   std::map<std::string, Channel> channels_;
