@@ -62,7 +62,7 @@ class HistoryReader {
   [[nodiscard]] std::vector<TrendEvent> events(const TrendQuery& q);
 
  private:
-  std::string rows_sql(bool hourly, bool one_channel);
+  std::string rows_sql(bool hourly, bool one_channel, std::vector<std::size_t>& slots);
   void bind_query(Statement& s, const TrendQuery& q);
 
   Database db_;

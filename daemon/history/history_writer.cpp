@@ -136,7 +136,7 @@ void HistoryWriter::write_batch(std::size_t rows) {
     if (r.channel >= channels_.size()) continue;
     Channel& c = *channels_[r.channel];
     if (!c.seen && !c.in_batch) {
-      insert_event(r, "start", "torsiond started: the first window since the start (window_index restarts at 1)");
+      insert_event(r, "start", "torsiond started or reloaded: window_index restarts at 1");
       c.in_batch = true;
     }
     insert(r);
