@@ -8,6 +8,7 @@
 #include <csignal>
 #include <cstring>
 #include <fstream>
+#include <vector>
 
 #include <spdlog/spdlog.h>
 
@@ -56,9 +57,10 @@ int run_reteach(const std::string& channel, const std::string& config_path, std:
     err << e.what() << "\n";
     return kExitConfigError;
   }
-  bool known = false;
-  for (const auto& c : cfg.channels) known = known || c.name == channel;
-  if (!known) {
+  const ChannelConfig* known = nullptr;
+  for (const auto& c : cfg.channels)
+    if (c.name == channel) known = &c;
+  if (known == nullptr) {
     err << config_path << ": no channel named \"" << channel << "\"\n";
     return kExitConfigError;
   }
@@ -69,10 +71,15 @@ int run_reteach(const std::string& channel, const std::string& config_path, std:
     err << "cannot request a re-teach: " << e.what() << "\n";
     return kExitRuntimeFailure;
   }
-  const std::string baseline = pipeline::baseline_path(dir, channel);
-  if (::unlink(baseline.c_str()) != 0 && errno != ENOENT) {
-    err << "cannot remove " << baseline << ": " << std::strerror(errno) << "\n";
-    return kExitRuntimeFailure;
+  // Every speed band's baseline (the one file without bands).
+  std::vector<std::string> files;
+  for (const auto& band : known->diagnosis.speed_bands) files.push_back(pipeline::baseline_path(dir, channel, band.name));
+  if (files.empty()) files.push_back(pipeline::baseline_path(dir, channel));
+  for (const auto& baseline : files) {
+    if (::unlink(baseline.c_str()) != 0 && errno != ENOENT) {
+      err << "cannot remove " << baseline << ": " << std::strerror(errno) << "\n";
+      return kExitRuntimeFailure;
+    }
   }
   const pid_t pid = running_daemon(dir);
   if (pid == 0) {

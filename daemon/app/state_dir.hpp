@@ -4,9 +4,11 @@
 // (daemon/pipeline/baseline_store.hpp), torsiond.pid, and re-teach requests.
 //
 // Re-teach (`torsiond --reteach CHANNEL --config FILE`, docs/operations.md): writes the request
-// marker reteach-CHANNEL, removes baseline-CHANNEL.json, and sends SIGHUP to the pid in
+// marker reteach-CHANNEL, removes baseline-CHANNEL.json (with speed bands: every band's
+// baseline-CHANNEL.BAND.json), and sends SIGHUP to the pid in
 // torsiond.pid (only if that process is a torsiond). The reload rebuilds the channels: CHANNEL
-// finds no baseline and the marker (logged, shown in Status), so it teaches in afresh; the other
+// finds no baseline and the marker (logged, shown in Status, published as an Alarm event of kind
+// EVENT_RETEACH on its first window), so it teaches in afresh; the other
 // channels reload their saved baselines. Without a running daemon the next start teaches in.
 
 #include <ostream>

@@ -171,6 +171,9 @@ void ChannelAnalysis::window_ready(std::int64_t popped) noexcept {
   if (!results_.push(index_, r)) bump(result_drops_);
   bump(windows_);
   health_.store(analyzer_->health(), std::memory_order_relaxed);
+  level_.store(r.level, std::memory_order_relaxed);
+  out_of_band_.store(r.out_of_band_windows, std::memory_order_relaxed);
+  band_.store(r.band_index, std::memory_order_relaxed);
   latency_last_ms_.store(r.latency_ms, std::memory_order_relaxed);
   latency_sum_ms_.store(latency_sum_ms_.load(std::memory_order_relaxed) + r.latency_ms, std::memory_order_relaxed);
   if (r.latency_ms > latency_max_ms_.load(std::memory_order_relaxed))
@@ -217,6 +220,12 @@ ChannelStatus ChannelAnalysis::status() const {
   c.windows_skipped = windows_skipped_.load(std::memory_order_relaxed);
   c.windows_flagged = windows_flagged_.load(std::memory_order_relaxed);
   c.alarms = alarms_.load(std::memory_order_relaxed);
+  c.level = diag::to_string(level_.load(std::memory_order_relaxed));
+  c.out_of_band_windows = out_of_band_.load(std::memory_order_relaxed);
+  const int band = band_.load(std::memory_order_relaxed);
+  const auto& bands = spec_.diagnosis.speed_bands;
+  c.in_band = band >= 0;
+  if (band >= 0 && static_cast<std::size_t>(band) < bands.size()) c.band = bands[static_cast<std::size_t>(band)].name;
   auto baseline = analyzer_->baseline_info();
   c.baseline = std::move(baseline.state);
   c.baseline_note = std::move(baseline.note);

@@ -92,6 +92,9 @@ class ChannelAnalysis {
   std::atomic<double> latency_max_ms_{0.0};
   std::atomic<double> latency_sum_ms_{0.0};
   std::atomic<diag::DiagnosisState> health_{diag::DiagnosisState::unknown};
+  std::atomic<diag::AlarmLevel> level_{diag::AlarmLevel::cleared};
+  std::atomic<int> band_{0};  // index of the last window's speed band, -1 out of band
+  std::atomic<std::uint64_t> out_of_band_{0};
   std::atomic<std::int64_t> last_window_steady_ns_{0};
 };
 

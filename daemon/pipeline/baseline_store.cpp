@@ -21,8 +21,13 @@ using nlohmann::json;
 
 constexpr std::array<const char*, diag::kFaultKinds> kFaultNames = {"inner_race", "outer_race", "ball"};
 
-json taught_under(const ChannelSpec& spec) {
-  return {{"machine", spec.machine_doc}, {"chain", spec.chain_doc}, {"baseline_windows", spec.diagnosis.baseline_windows}};
+json taught_under(const ChannelSpec& spec, std::size_t band) {
+  json under = {{"machine", spec.machine_doc}, {"chain", spec.chain_doc},
+                {"baseline_windows", spec.diagnosis.baseline_windows}};
+  const auto& bands = spec.diagnosis.speed_bands;
+  if (band < bands.size())  // absent without bands: as version 1 wrote it
+    under["band"] = {{"name", bands[band].name}, {"min_hz", bands[band].min_hz}, {"max_hz", bands[band].max_hz}};
+  return under;
 }
 
 std::string config_hash(const json& under) {
@@ -52,9 +57,9 @@ std::string utc_now() {
 // What differs between the config a baseline was taught under and the running one, or "".
 std::string differences(const json& was, const json& now) {
   std::string out;
-  for (const char* key : {"machine", "chain", "baseline_windows"}) {
+  for (const char* key : {"machine", "chain", "baseline_windows", "band"}) {
     const json a = was.contains(key) ? was.at(key) : json();
-    const json& b = now.at(key);
+    const json b = now.contains(key) ? now.at(key) : json();
     if (a == b) continue;
     std::string keys;
     if (a.is_object() && b.is_object()) {
@@ -94,21 +99,38 @@ std::string baseline_path(const std::string& state_dir, const std::string& chann
   return state_dir + "/baseline-" + channel + ".json";
 }
 
-json baseline_to_json(const ChannelSpec& spec, const diag::Baseline& b) {
+std::string baseline_path(const std::string& state_dir, const std::string& channel, const std::string& band) {
+  return band.empty() ? baseline_path(state_dir, channel) : state_dir + "/baseline-" + channel + "." + band + ".json";
+}
+
+std::string baseline_path(const std::string& state_dir, const ChannelSpec& spec, std::size_t band) {
+  const auto& bands = spec.diagnosis.speed_bands;
+  return baseline_path(state_dir, spec.name, bands.empty() ? std::string() : bands.at(band).name);
+}
+
+std::string pre_band_note(const std::string& state_dir, const ChannelSpec& spec) {
+  const std::string path = baseline_path(state_dir, spec.name);
+  if (spec.diagnosis.speed_bands.empty() || ::access(path.c_str(), F_OK) != 0) return "";
+  return "baseline " + path + " not used: taught over every speed, and the channel now has speed bands (each "
+         "teaches in its own)";
+}
+
+json baseline_to_json(const ChannelSpec& spec, const diag::Baseline& b, std::size_t band) {
   json faults = json::object();
   for (std::size_t i = 0; i < diag::kFaultKinds; ++i) {
     const double sd = b.windows >= 2 ? std::sqrt(b.m2[i] / (b.windows - 1)) : 0.0;
     faults[kFaultNames[i]] = {{"mean_db", b.mean[i]}, {"m2", b.m2[i]}, {"std_db", sd}};
   }
-  const json under = taught_under(spec);
+  const json under = taught_under(spec, band);
   return {{"format", "torsion-baseline"}, {"version", kBaselineVersion}, {"channel", spec.name},
           {"taught_under", under}, {"config_hash", config_hash(under)},
           {"baseline", {{"windows", b.windows}, {"faults", faults}}}, {"saved_at", utc_now()}};
 }
 
-LoadedBaseline load_baseline(const std::string& state_dir, const ChannelSpec& spec) noexcept {
-  const std::string path = baseline_path(state_dir, spec.name);
+LoadedBaseline load_baseline(const std::string& state_dir, const ChannelSpec& spec, std::size_t band) noexcept {
+  std::string path;
   try {
+    path = baseline_path(state_dir, spec, band);
     if (::access(path.c_str(), F_OK) != 0 && errno == ENOENT) return LoadedBaseline{};
     std::ifstream in(path, std::ios::binary);
     if (!in) return refused(path, std::string("cannot open: ") + std::strerror(errno));
@@ -117,16 +139,19 @@ LoadedBaseline load_baseline(const std::string& state_dir, const ChannelSpec& sp
     const json doc = json::parse(text.str(), nullptr, false);
     if (doc.is_discarded() || !doc.is_object()) return refused(path, "not a JSON object (damaged or truncated)");
     if (doc.value("format", "") != "torsion-baseline") return refused(path, "\"format\" is not \"torsion-baseline\"");
-    if (doc.value("version", 0) != kBaselineVersion)
-      return refused(path, "version " + doc.value("version", json()).dump() + ", this torsiond reads " +
-                               std::to_string(kBaselineVersion));
+    const json version = doc.value("version", json());
+    const bool pre_band = version == kPreBandBaselineVersion;
+    if (version != kBaselineVersion && !pre_band)
+      return refused(path, "version " + version.dump() + ", this torsiond reads " + std::to_string(kBaselineVersion) +
+                               " (and " + std::to_string(kPreBandBaselineVersion) + " for a channel without bands)");
     if (doc.value("channel", "") != spec.name)
       return refused(path, "taught for channel " + doc.value("channel", json()).dump() + ", not \"" + spec.name + "\"");
-    const std::string diff = differences(doc.value("taught_under", json::object()), taught_under(spec));
+    const std::string diff = differences(doc.value("taught_under", json::object()), taught_under(spec, band));
     if (!diff.empty()) return refused(path, "taught under other config: " + diff);
     LoadedBaseline r;
     r.outcome = LoadedBaseline::Outcome::loaded;
     r.baseline = read_baseline(doc);
+    if (pre_band) r.message = "pre-band format (version 1), read as the channel's baseline";
     return r;
   } catch (const std::exception& e) {
     return refused(path, std::string("malformed: ") + e.what());
@@ -163,8 +188,8 @@ void write_file_atomic(const std::string& path, const std::string& text) {
   }
 }
 
-void save_baseline(const std::string& state_dir, const ChannelSpec& spec, const diag::Baseline& b) {
-  write_file_atomic(baseline_path(state_dir, spec.name), baseline_to_json(spec, b).dump(2) + "\n");
+void save_baseline(const std::string& state_dir, const ChannelSpec& spec, const diag::Baseline& b, std::size_t band) {
+  write_file_atomic(baseline_path(state_dir, spec, band), baseline_to_json(spec, b, band).dump(2) + "\n");
 }
 
 }  // namespace torsion::daemon::pipeline

@@ -12,6 +12,7 @@
 #include <memory>
 #include <vector>
 
+#include "diag/alarm_levels.hpp"
 #include "diag/window_result.hpp"
 #include "io/spsc_ring.hpp"
 
@@ -19,14 +20,24 @@ namespace torsion::daemon::pipeline {
 
 inline constexpr std::size_t kRecordNameLength = 32;  // app::kMaxNameLength
 
-// A health state change confirmed by diag::HealthMonitor on this window.
+// What an Alarm sample reports (docs/topics.md): a change diag::HealthMonitor confirmed on this
+// window, the end of a band's teach-in, or an operator's re-teach (torsiond --reteach).
+enum class AlarmKind : std::uint8_t { state_change, level_change, taught, reteach };
+
 struct AlarmEvent {
   bool present = false;
+  AlarmKind kind = AlarmKind::state_change;
   diag::DiagnosisState previous = diag::DiagnosisState::unknown;
   diag::DiagnosisState state = diag::DiagnosisState::unknown;
+  diag::AlarmLevel previous_level = diag::AlarmLevel::cleared;
+  diag::AlarmLevel level = diag::AlarmLevel::cleared;
   double confidence = 0.0;                // of the new state, [0, 1]
   std::uint32_t windows_confirming = 0;   // windows that agreed before the change (hysteresis)
   std::uint64_t alarm_index = 0;          // 1-based, alarms raised on this channel since start
+  std::int8_t fault = -1;                 // score index the change is about (diag::StateChange::fault)
+  double score_db = 0.0;                  // that score in this window
+  double threshold_db = 0.0;              // the threshold it crossed
+  double baseline_db = 0.0;               // the band's baseline mean of that score
 };
 
 struct AnalysisRecord {
@@ -44,6 +55,10 @@ struct AnalysisRecord {
   double mean_speed_rad_s = 0.0;        // mean IAS over the window
   double latency_ms = 0.0;              // window complete → record pushed
   diag::DiagnosisState health = diag::DiagnosisState::unknown;  // hysteresis-filtered state after this window
+  diag::AlarmLevel level = diag::AlarmLevel::cleared;            // its alarm level
+  std::int32_t band_index = 0;          // the window's speed band (0 without bands), -1: in none (not judged)
+  std::array<char, kRecordNameLength + 1> band{};  // that band's name ("" out of band or without bands)
+  std::uint64_t out_of_band_windows = 0;  // windows in no band so far on this channel (not judged)
   diag::WindowResult result;            // the chain's output for this window
   AlarmEvent alarm;
 };

@@ -53,7 +53,12 @@ std::string StatusSnapshot::summary() const {
                   static_cast<unsigned long long>(c.windows_skipped), static_cast<unsigned long long>(drops),
                   c.latency_last_ms);
     out += buf;
-    if (c.baseline != "off" && c.baseline != "loaded") out.insert(out.size() - 2, " baseline=" + c.baseline);
+    // Only what is not the quiet default, so a healthy service's line stays short.
+    std::string extra;
+    if (c.level != "cleared") extra += " level=" + c.level;
+    if (c.out_of_band_windows > 0) extra += " out_of_band=" + std::to_string(c.out_of_band_windows);
+    if (c.baseline != "off" && c.baseline != "loaded") extra += " baseline=" + c.baseline;
+    out.insert(out.size() - 2, extra);
   }
   if (!out.empty()) out.pop_back();
   return out;

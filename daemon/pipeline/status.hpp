@@ -56,7 +56,11 @@ struct ChannelStatus {
   std::uint64_t windows = 0;          // windows analysed
   std::uint64_t windows_skipped = 0;  // windows dropped by the gap policy
   std::uint64_t windows_flagged = 0;  // windows analysed with a defect flag (flag policy)
-  std::uint64_t alarms = 0;           // health state changes
+  std::uint64_t alarms = 0;           // Alarm events (state and level changes, teach-ins, re-teaches)
+  std::string level = "cleared";      // alarm level of the health state: cleared|alert|danger
+  std::string band;                   // speed band of the last window ("" none configured, or out of band)
+  bool in_band = true;                // the last window fell in a band
+  std::uint64_t out_of_band_windows = 0;  // windows in no speed band (not judged)
   std::string baseline = "off";       // persisted baseline: off|teaching|loaded|saved|save_failed
   std::string baseline_note;          // why it teaches in: a refused file, a re-teach; or a failed save
   double latency_last_ms = 0.0;       // window complete (batch popped) → record in the result ring

@@ -226,3 +226,114 @@ TEST(BaselineStore, StateDirDefaultsToStateDirectoryEnvironment) {
   EXPECT_EQ(daemon::app::parse_daemon_config(doc, problems).state_dir, "");
   EXPECT_TRUE(problems.empty());
 }
+
+// ---- Operating states (issue 11, item 3): one file per channel and speed band ----
+
+namespace {
+
+daemon::pipeline::ChannelSpec banded_channel(const std::string& dir) {
+  auto c = persisted_channel(dir);
+  c.diagnosis.speed_bands = {{"low", 3.4, 4.0}, {"high", 4.0, 4.8}};
+  return c;
+}
+
+diag::Baseline taught_band(const daemon::pipeline::ChannelSpec& c, double speed_hz, double inner_db) {
+  diag::HealthMonitor m(c.diagnosis, c.chain.classifier);
+  for (std::uint64_t i = 0; i < 5; ++i) {
+    auto w = window(i, inner_db + 0.1 * static_cast<double>(i));
+    w.reference_speed_hz = speed_hz;
+    m.update(w);
+  }
+  const std::size_t band = diag::band_of(c.diagnosis.speed_bands, speed_hz).value();
+  EXPECT_FALSE(m.teaching(band));
+  return m.baseline(band);
+}
+
+}  // namespace
+
+TEST(BaselineStore, EachSpeedBandHasItsOwnFileRefusedForAnotherBand) {
+  TempDir dir;
+  const auto spec = banded_channel(dir.path.string());
+  daemon::pipeline::save_baseline(spec.state_dir, spec, taught_band(spec, 3.6, 2.0), 0);
+  daemon::pipeline::save_baseline(spec.state_dir, spec, taught_band(spec, 4.4, 9.0), 1);
+  ASSERT_TRUE(fs::exists(dir.path / "baseline-carrier.low.json"));
+  ASSERT_TRUE(fs::exists(dir.path / "baseline-carrier.high.json"));
+  EXPECT_FALSE(fs::exists(dir.path / "baseline-carrier.json"));
+  const auto doc = nlohmann::json::parse(read(dir.path / "baseline-carrier.high.json"));
+  EXPECT_EQ(doc["version"], 2);
+  EXPECT_EQ(doc["taught_under"]["band"]["name"], "high");
+  EXPECT_DOUBLE_EQ(doc["taught_under"]["band"]["min_hz"].get<double>(), 4.0);
+  const LoadedBaseline low = daemon::pipeline::load_baseline(spec.state_dir, spec, 0);
+  const LoadedBaseline high = daemon::pipeline::load_baseline(spec.state_dir, spec, 1);
+  ASSERT_EQ(low.outcome, LoadedBaseline::Outcome::loaded) << low.message;
+  ASSERT_EQ(high.outcome, LoadedBaseline::Outcome::loaded) << high.message;
+  EXPECT_NEAR(low.baseline.mean[0], 2.2, 1e-12);
+  EXPECT_NEAR(high.baseline.mean[0], 9.2, 1e-12);
+  auto info = analyzer(spec)->baseline_info();
+  EXPECT_EQ(info.state, "loaded");
+  EXPECT_EQ(info.note, "low loaded, high loaded");
+
+  // A band whose edges moved does not keep its baseline; the other band does.
+  auto moved = spec;
+  moved.diagnosis.speed_bands[1].max_hz = 5.0;
+  const LoadedBaseline refused = daemon::pipeline::load_baseline(spec.state_dir, moved, 1);
+  EXPECT_EQ(refused.outcome, LoadedBaseline::Outcome::refused);
+  EXPECT_NE(refused.message.find("band differs (max_hz)"), std::string::npos) << refused.message;
+  info = analyzer(moved)->baseline_info();
+  EXPECT_EQ(info.state, "teaching");
+  EXPECT_NE(info.note.find("low loaded, high teaching"), std::string::npos) << info.note;
+  // One band's file under another band's name.
+  fs::copy_file(dir.path / "baseline-carrier.low.json", dir.path / "baseline-carrier.high.json",
+                fs::copy_options::overwrite_existing);
+  const LoadedBaseline swapped = daemon::pipeline::load_baseline(spec.state_dir, spec, 1);
+  EXPECT_EQ(swapped.outcome, LoadedBaseline::Outcome::refused);
+  EXPECT_NE(swapped.message.find("band differs (max_hz, min_hz, name)"), std::string::npos) << swapped.message;
+}
+
+TEST(BaselineStore, PreBandFileIsReadWithoutBandsAndSetAsideWithThem) {
+  TempDir dir;
+  const auto plain = persisted_channel(dir.path.string());
+  auto v1 = daemon::pipeline::baseline_to_json(plain, taught_monitor(plain).baseline());
+  v1["version"] = 1;  // as a torsiond before speed bands wrote it: no "band" in taught_under
+  ASSERT_FALSE(v1["taught_under"].contains("band"));
+  std::ofstream(dir.path / "baseline-carrier.json") << v1.dump(2);
+  const LoadedBaseline got = daemon::pipeline::load_baseline(plain.state_dir, plain);
+  ASSERT_EQ(got.outcome, LoadedBaseline::Outcome::loaded) << got.message;
+  EXPECT_NE(got.message.find("pre-band format (version 1)"), std::string::npos) << got.message;
+  EXPECT_EQ(analyzer(plain)->baseline_info().state, "loaded");
+
+  // With bands the whole-speed-range baseline fits none of them: each band teaches in, and says why.
+  const auto banded = banded_channel(dir.path.string());
+  EXPECT_NE(daemon::pipeline::pre_band_note(banded.state_dir, banded).find("taught over every speed"),
+            std::string::npos);
+  const auto info = analyzer(banded)->baseline_info();
+  EXPECT_EQ(info.state, "teaching");
+  EXPECT_NE(info.note.find("baseline-carrier.json not used"), std::string::npos) << info.note;
+  EXPECT_TRUE(fs::exists(dir.path / "baseline-carrier.json"));  // kept for a config without bands
+
+  v1["version"] = 3;  // a newer torsiond's
+  std::ofstream(dir.path / "baseline-carrier.json", std::ios::trunc) << v1.dump(2);
+  const LoadedBaseline newer = daemon::pipeline::load_baseline(plain.state_dir, plain);
+  EXPECT_EQ(newer.outcome, LoadedBaseline::Outcome::refused);
+  EXPECT_NE(newer.message.find("version 3, this torsiond reads 2"), std::string::npos) << newer.message;
+}
+
+TEST(BaselineStore, ReteachRemovesEveryBandsBaseline) {
+  TempDir dir;
+  const auto spec = banded_channel(dir.path.string());
+  daemon::pipeline::save_baseline(spec.state_dir, spec, taught_band(spec, 3.6, 2.0), 0);
+  daemon::pipeline::save_baseline(spec.state_dir, spec, taught_band(spec, 4.4, 9.0), 1);
+  auto doc = nlohmann::json::parse(read(fs::path(TORSION_SOURCE_DIR) / "configs" / "torsiond.json"));
+  doc["state_dir"] = dir.path.string();
+  doc["channels"][0]["diagnosis"]["speed_bands"] = {{{"name", "low"}, {"min_hz", 3.4}, {"max_hz", 4.0}},
+                                                    {{"name", "high"}, {"min_hz", 4.0}, {"max_hz", 4.8}}};
+  const fs::path cfg = dir.path / "torsiond.json";
+  std::ofstream(cfg) << doc.dump(2);
+  std::ostringstream out, err;
+  ASSERT_EQ(daemon::app::run_reteach("carrier", cfg.string(), out, err), 0) << err.str();
+  EXPECT_FALSE(fs::exists(dir.path / "baseline-carrier.low.json"));
+  EXPECT_FALSE(fs::exists(dir.path / "baseline-carrier.high.json"));
+  const auto info = analyzer(spec)->baseline_info();
+  EXPECT_EQ(info.state, "teaching");
+  EXPECT_NE(info.note.find("low teaching, high teaching; re-teach requested"), std::string::npos) << info.note;
+}
