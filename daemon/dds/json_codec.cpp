@@ -72,6 +72,25 @@ std::string_view severity_name(torsion_topics_AlarmSeverity severity) noexcept {
   return "invalid";
 }
 
+std::string_view level_name(torsion_topics_AlarmLevel level) noexcept {
+  switch (level) {
+    case torsion_topics_LEVEL_CLEARED: return "cleared";
+    case torsion_topics_LEVEL_ALERT: return "alert";
+    case torsion_topics_LEVEL_DANGER: return "danger";
+  }
+  return "invalid";
+}
+
+std::string_view event_name(torsion_topics_AlarmEventKind kind) noexcept {
+  switch (kind) {
+    case torsion_topics_EVENT_STATE_CHANGE: return "state_change";
+    case torsion_topics_EVENT_LEVEL_CHANGE: return "level_change";
+    case torsion_topics_EVENT_TEACH_IN: return "teach_in";
+    case torsion_topics_EVENT_RETEACH: return "reteach";
+  }
+  return "invalid";
+}
+
 json quality_flag_names(std::uint32_t flags) {
   static constexpr std::array<std::pair<std::uint32_t, const char*>, 21> kNames{{
       {torsion_topics_QUALITY_GAP, "gap"},
@@ -153,6 +172,9 @@ json to_json(const FaultIndicators& s) {
                                         {"outer_race", number(s.scores_db[1])},
                                         {"ball", number(s.scores_db[2])}}}}},
           {"health", diagnosis_name(s.health)},
+          {"level", level_name(s.level)},
+          {"operating_state", {{"in_band", s.in_band}, {"speed_band", s.speed_band},
+                               {"out_of_band_windows", s.out_of_band_windows}}},
           {"quality", {{"flags", quality_flag_names(s.quality_flags)},
                        {"gap_samples", s.gap_samples}}}};
 }
@@ -212,7 +234,10 @@ json to_json(const Status& s) {
                         {"latency_max_ms", number(x.latency_max_ms)},
                         {"latency_mean_ms", number(x.latency_mean_ms)},
                         {"drops", drops_json(x.drops._buffer, x.drops._length)},
-                        {"baseline", {{"state", x.baseline}, {"note", x.baseline_note}}}});
+                        {"baseline", {{"state", x.baseline}, {"note", x.baseline_note}}},
+                        {"level", level_name(x.level)},
+                        {"operating_state", {{"in_band", x.in_band}, {"speed_band", x.speed_band},
+                                             {"out_of_band_windows", x.out_of_band_windows}}}});
   }
   return {{"node", s.node},
           {"timestamp_ns", s.timestamp_ns},
@@ -235,7 +260,15 @@ json to_json(const Alarm& s) {
           {"severity", severity_name(s.severity)},
           {"confidence", number(s.confidence)},
           {"windows_confirming", s.windows_confirming},
-          {"message", s.message}};
+          {"message", s.message},
+          {"event", event_name(s.event)},
+          {"previous_level", level_name(s.previous_level)},
+          {"level", level_name(s.level)},
+          {"speed_band", s.speed_band},
+          {"fault", diagnosis_name(s.fault)},
+          {"score_db", number(s.score_db)},
+          {"threshold_db", number(s.threshold_db)},
+          {"baseline_db", number(s.baseline_db)}};
 }
 
 }  // namespace torsion::daemon::dds

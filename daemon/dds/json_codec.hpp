@@ -16,6 +16,8 @@ namespace torsion::daemon::dds {
 [[nodiscard]] std::string_view spectrum_kind_name(torsion_topics_SpectrumKind kind) noexcept;
 [[nodiscard]] std::string_view run_state_name(torsion_topics_RunState state) noexcept;
 [[nodiscard]] std::string_view severity_name(torsion_topics_AlarmSeverity severity) noexcept;
+[[nodiscard]] std::string_view level_name(torsion_topics_AlarmLevel level) noexcept;
+[[nodiscard]] std::string_view event_name(torsion_topics_AlarmEventKind kind) noexcept;
 // Names of the set QUALITY_* bits, e.g. ["gap", "missing_edges"].
 [[nodiscard]] nlohmann::json quality_flag_names(std::uint32_t flags);
 

@@ -46,6 +46,42 @@ void point(Seq& seq, T* buffer, std::uint32_t length, std::uint32_t maximum) noe
   seq._release = false;  // storage is ours, never freed by DDS
 }
 
+// One line a person reads in a log or on a dashboard: what happened and why.
+void alarm_message(const pipeline::AnalysisRecord& r, Alarm& out) noexcept {
+  const pipeline::AlarmEvent& a = r.alarm;
+  const std::string_view ch = record_name(r);
+  const std::string_view from = diagnosis_name(out.previous);
+  const std::string_view to = diagnosis_name(out.state);
+  const bool has_band = r.band[0] != '\0';
+  const char* band_sep = has_band ? " band " : "";
+  const char* band = has_band ? r.band.data() : "";
+  const int n = static_cast<int>(ch.size());
+  switch (a.kind) {
+    case pipeline::AlarmKind::reteach:
+      std::snprintf(out.message, sizeof out.message, "%.*s: re-teach requested (torsiond --reteach): teaching in afresh",
+                    n, ch.data());
+      return;
+    case pipeline::AlarmKind::taught:
+      std::snprintf(out.message, sizeof out.message, "%.*s%s%s: teach-in complete (%u windows), %.*s -> %.*s", n,
+                    ch.data(), band_sep, band, a.windows_confirming, static_cast<int>(from.size()), from.data(),
+                    static_cast<int>(to.size()), to.data());
+      return;
+    default: break;
+  }
+  const std::string_view lv = level_name(out.level);
+  const int ln = static_cast<int>(lv.size());
+  if (a.fault < 0) {
+    std::snprintf(out.message, sizeof out.message, "%.*s%s%s: %.*s -> %.*s (%.*s) after %u windows", n, ch.data(),
+                  band_sep, band, static_cast<int>(from.size()), from.data(), static_cast<int>(to.size()), to.data(), ln,
+                  lv.data(), a.windows_confirming);
+    return;
+  }
+  std::snprintf(out.message, sizeof out.message,
+                "%.*s%s%s: %.*s -> %.*s (%.*s) after %u windows: score %.1f dB, threshold %.1f, baseline %.1f", n,
+                ch.data(), band_sep, band, static_cast<int>(from.size()), from.data(), static_cast<int>(to.size()), to.data(),
+                ln, lv.data(), a.windows_confirming, a.score_db, a.threshold_db, a.baseline_db);
+}
+
 }  // namespace
 
 torsion_topics_DiagnosisState to_idl(diag::DiagnosisState state) noexcept {
@@ -80,6 +116,31 @@ torsion_topics_RunState to_idl(pipeline::RunState state) noexcept {
     case pipeline::RunState::finished: return torsion_topics_RUN_FINISHED;
   }
   return torsion_topics_RUN_STOPPED;
+}
+
+torsion_topics_AlarmLevel to_idl(diag::AlarmLevel level) noexcept {
+  switch (level) {
+    case diag::AlarmLevel::cleared: return torsion_topics_LEVEL_CLEARED;
+    case diag::AlarmLevel::alert: return torsion_topics_LEVEL_ALERT;
+    case diag::AlarmLevel::danger: return torsion_topics_LEVEL_DANGER;
+  }
+  return torsion_topics_LEVEL_CLEARED;
+}
+
+torsion_topics_AlarmEventKind to_idl(pipeline::AlarmKind kind) noexcept {
+  switch (kind) {
+    case pipeline::AlarmKind::state_change: return torsion_topics_EVENT_STATE_CHANGE;
+    case pipeline::AlarmKind::level_change: return torsion_topics_EVENT_LEVEL_CHANGE;
+    case pipeline::AlarmKind::taught: return torsion_topics_EVENT_TEACH_IN;
+    case pipeline::AlarmKind::reteach: return torsion_topics_EVENT_RETEACH;
+  }
+  return torsion_topics_EVENT_STATE_CHANGE;
+}
+
+torsion_topics_AlarmLevel level_from_name(std::string_view name) noexcept {
+  if (name == "alert") return torsion_topics_LEVEL_ALERT;
+  if (name == "danger") return torsion_topics_LEVEL_DANGER;
+  return torsion_topics_LEVEL_CLEARED;
 }
 
 torsion_topics_DiagnosisState diagnosis_from_name(std::string_view name) noexcept {
@@ -145,6 +206,10 @@ void to_fault_indicators(const pipeline::AnalysisRecord& r, FaultIndicators& out
   out.health = to_idl(r.health);
   out.quality_flags = quality_flags(r);
   out.gap_samples = r.gap_samples;
+  out.level = to_idl(r.level);
+  out.in_band = r.band_index >= 0;
+  set_string(out.speed_band, std::string_view(r.band.data()));
+  out.out_of_band_windows = r.out_of_band_windows;
 }
 
 bool to_order_spectrum(const pipeline::AnalysisRecord& r, torsion_topics_SpectrumKind kind,
@@ -169,26 +234,33 @@ bool to_order_spectrum(const pipeline::AnalysisRecord& r, torsion_topics_Spectru
 
 bool to_alarm(const pipeline::AnalysisRecord& r, Alarm& out) noexcept {
   out = Alarm{};
-  if (!r.alarm.present) return false;
+  const pipeline::AlarmEvent& a = r.alarm;
+  if (!a.present) return false;
   const std::string_view channel = record_name(r);
   set_string(out.channel, channel);
-  out.alarm_index = r.alarm.alarm_index;
+  out.alarm_index = a.alarm_index;
   out.window_index = r.window_index;
   out.timestamp_ns = r.window_end_ns;
-  out.previous = to_idl(r.alarm.previous);
-  out.state = to_idl(r.alarm.state);
-  out.confidence = r.alarm.confidence;
-  out.windows_confirming = r.alarm.windows_confirming;
-  switch (r.alarm.state) {
-    case diag::DiagnosisState::healthy: out.severity = torsion_topics_SEVERITY_CLEARED; break;
-    case diag::DiagnosisState::unknown: out.severity = torsion_topics_SEVERITY_INFO; break;
-    default: out.severity = torsion_topics_SEVERITY_ALARM; break;
-  }
-  const std::string_view from = diagnosis_name(out.previous);
-  const std::string_view to = diagnosis_name(out.state);
-  std::snprintf(out.message, sizeof out.message, "%.*s: %.*s -> %.*s after %u windows (confidence %.2f)",
-                static_cast<int>(channel.size()), channel.data(), static_cast<int>(from.size()), from.data(),
-                static_cast<int>(to.size()), to.data(), r.alarm.windows_confirming, r.alarm.confidence);
+  out.previous = to_idl(a.previous);
+  out.state = to_idl(a.state);
+  out.confidence = a.confidence;
+  out.windows_confirming = a.windows_confirming;
+  out.event = to_idl(a.kind);
+  out.previous_level = to_idl(a.previous_level);
+  out.level = to_idl(a.level);
+  set_string(out.speed_band, std::string_view(r.band.data()));
+  out.fault = a.fault >= 0 && a.fault < static_cast<int>(diag::kFaultKinds)
+                  ? to_idl(static_cast<diag::DiagnosisState>(a.fault + 1))  // score order: inner, outer, ball
+                  : torsion_topics_DIAGNOSIS_UNKNOWN;
+  out.score_db = a.score_db;
+  out.threshold_db = a.threshold_db;
+  out.baseline_db = a.baseline_db;
+  // An event that changes no state informs; a change is cleared (healthy), info (unknown) or an alarm.
+  const bool informs = a.kind == pipeline::AlarmKind::reteach || (a.kind == pipeline::AlarmKind::taught && a.previous == a.state);
+  if (informs || a.state == diag::DiagnosisState::unknown) out.severity = torsion_topics_SEVERITY_INFO;
+  else if (a.state == diag::DiagnosisState::healthy) out.severity = torsion_topics_SEVERITY_CLEARED;
+  else out.severity = torsion_topics_SEVERITY_ALARM;
+  alarm_message(r, out);
   return true;
 }
 
@@ -261,6 +333,10 @@ void to_status(const pipeline::StatusSnapshot& snap, const std::string& node, co
     o.latency_mean_ms = in.latency_mean_ms;
     set_string(o.baseline, in.baseline);
     set_string(o.baseline_note, in.baseline_note);
+    o.level = level_from_name(in.level);
+    set_string(o.speed_band, in.band);
+    o.in_band = in.in_band;
+    o.out_of_band_windows = in.out_of_band_windows;
     truncated += fill_drops(in.drops, b.channel_drops[i], o.drops._buffer, o.drops._length);
     o.drops._maximum = torsion_topics_kMaxDropReasons;
     o.drops._release = false;

@@ -20,6 +20,10 @@ static_assert(diag::kMaxFamilies <= torsion_topics_kMaxFaultFamilies, "IDL famil
 [[nodiscard]] torsion_topics_DiagnosisState to_idl(diag::DiagnosisState state) noexcept;
 [[nodiscard]] torsion_topics_FaultFamily to_idl(diag::FamilyKind kind) noexcept;
 [[nodiscard]] torsion_topics_RunState to_idl(pipeline::RunState state) noexcept;
+[[nodiscard]] torsion_topics_AlarmLevel to_idl(diag::AlarmLevel level) noexcept;
+[[nodiscard]] torsion_topics_AlarmEventKind to_idl(pipeline::AlarmKind kind) noexcept;
+// "cleared", "alert", "danger" (diag::to_string names) → enum; anything else is LEVEL_CLEARED.
+[[nodiscard]] torsion_topics_AlarmLevel level_from_name(std::string_view name) noexcept;
 // "healthy", "inner_race", ... (diag::to_string names) → enum; anything else is DIAGNOSIS_UNKNOWN.
 [[nodiscard]] torsion_topics_DiagnosisState diagnosis_from_name(std::string_view name) noexcept;
 // diag::quality bits stay at bits 0..15, io::WindowFlag bits move to 16..23.
@@ -34,7 +38,7 @@ void to_fault_indicators(const pipeline::AnalysisRecord& record, FaultIndicators
 [[nodiscard]] bool to_order_spectrum(const pipeline::AnalysisRecord& record, torsion_topics_SpectrumKind kind,
                                      OrderSpectrum& out) noexcept;
 
-// false when the record carries no health state change.
+// false when the record carries no Alarm event (state or level change, teach-in, re-teach).
 [[nodiscard]] bool to_alarm(const pipeline::AnalysisRecord& record, Alarm& out) noexcept;
 
 // Storage behind a Status sample, sized once for the IDL maxima.

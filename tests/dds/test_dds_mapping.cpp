@@ -117,7 +117,18 @@ TEST(DdsMapping, AlarmOnlyWhenTheRecordCarriesOne) {
   auto r = make_record("carrier", 12);
   dds::Alarm a;
   EXPECT_FALSE(dds::to_alarm(*r, a));
-  r->alarm = {true, diag::DiagnosisState::healthy, diag::DiagnosisState::inner_race, 0.9, 3, 1};
+  pipeline::AlarmEvent& e = r->alarm;
+  e.present = true;
+  e.previous = diag::DiagnosisState::healthy;
+  e.state = diag::DiagnosisState::inner_race;
+  e.level = diag::AlarmLevel::danger;
+  e.confidence = 0.9;
+  e.windows_confirming = 3;
+  e.alarm_index = 1;
+  e.fault = 0;
+  e.score_db = 25.06;
+  e.threshold_db = 17.24;
+  e.baseline_db = 5.1;
   ASSERT_TRUE(dds::to_alarm(*r, a));
   EXPECT_STREQ(a.channel, "carrier");
   EXPECT_EQ(a.alarm_index, 1U);
@@ -127,14 +138,92 @@ TEST(DdsMapping, AlarmOnlyWhenTheRecordCarriesOne) {
   EXPECT_EQ(a.state, torsion_topics_DIAGNOSIS_INNER_RACE);
   EXPECT_EQ(a.severity, torsion_topics_SEVERITY_ALARM);
   EXPECT_EQ(a.windows_confirming, 3U);
-  EXPECT_STREQ(a.message, "carrier: healthy -> inner_race after 3 windows (confidence 0.90)");
-  r->alarm.previous = diag::DiagnosisState::inner_race;
-  r->alarm.state = diag::DiagnosisState::healthy;
+  EXPECT_EQ(a.event, torsion_topics_EVENT_STATE_CHANGE);
+  EXPECT_EQ(a.previous_level, torsion_topics_LEVEL_CLEARED);
+  EXPECT_EQ(a.level, torsion_topics_LEVEL_DANGER);
+  EXPECT_EQ(a.fault, torsion_topics_DIAGNOSIS_INNER_RACE);
+  EXPECT_DOUBLE_EQ(a.score_db, 25.06);
+  EXPECT_DOUBLE_EQ(a.threshold_db, 17.24);
+  EXPECT_DOUBLE_EQ(a.baseline_db, 5.1);
+  EXPECT_STREQ(a.speed_band, "");
+  EXPECT_STREQ(a.message,
+               "carrier: healthy -> inner_race (danger) after 3 windows: score 25.1 dB, threshold 17.2, baseline 5.1");
+  auto j = dds::to_json(a);
+  EXPECT_EQ(j["event"], "state_change");
+  EXPECT_EQ(j["level"], "danger");
+  EXPECT_EQ(j["previous_level"], "cleared");
+  EXPECT_EQ(j["fault"], "inner_race");
+  EXPECT_DOUBLE_EQ(j["threshold_db"].get<double>(), 17.24);
+  EXPECT_DOUBLE_EQ(j["baseline_db"].get<double>(), 5.1);
+  // Within the fault, in a speed band: the level changes, the state does not.
+  std::memcpy(r->band.data(), "low", 3);
+  e.kind = pipeline::AlarmKind::level_change;
+  e.previous = diag::DiagnosisState::inner_race;
+  e.previous_level = diag::AlarmLevel::danger;
+  e.level = diag::AlarmLevel::alert;
+  ASSERT_TRUE(dds::to_alarm(*r, a));
+  EXPECT_EQ(a.event, torsion_topics_EVENT_LEVEL_CHANGE);
+  EXPECT_EQ(a.severity, torsion_topics_SEVERITY_ALARM);
+  EXPECT_STREQ(a.speed_band, "low");
+  EXPECT_EQ(std::string(a.message).rfind("carrier band low: inner_race -> inner_race (alert)", 0), 0U) << a.message;
+  e.kind = pipeline::AlarmKind::state_change;
+  e.state = diag::DiagnosisState::healthy;
+  e.level = diag::AlarmLevel::cleared;
   ASSERT_TRUE(dds::to_alarm(*r, a));
   EXPECT_EQ(a.severity, torsion_topics_SEVERITY_CLEARED);
-  r->alarm.state = diag::DiagnosisState::unknown;
+  EXPECT_EQ(a.level, torsion_topics_LEVEL_CLEARED);
+  e.state = diag::DiagnosisState::unknown;
   ASSERT_TRUE(dds::to_alarm(*r, a));
   EXPECT_EQ(a.severity, torsion_topics_SEVERITY_INFO);
+}
+
+TEST(DdsMapping, ReteachAndTeachInAreInformationEvents) {
+  auto r = make_record("carrier", 1);
+  dds::Alarm a;
+  r->alarm.present = true;
+  r->alarm.kind = pipeline::AlarmKind::reteach;
+  ASSERT_TRUE(dds::to_alarm(*r, a));
+  EXPECT_EQ(a.event, torsion_topics_EVENT_RETEACH);
+  EXPECT_EQ(a.severity, torsion_topics_SEVERITY_INFO);
+  EXPECT_EQ(a.fault, torsion_topics_DIAGNOSIS_UNKNOWN);
+  EXPECT_STREQ(a.message, "carrier: re-teach requested (torsiond --reteach): teaching in afresh");
+  EXPECT_EQ(dds::to_json(a)["event"], "reteach");
+  // A second band's teach-in while the channel is healthy changes no state: information.
+  std::memcpy(r->band.data(), "high", 4);
+  r->alarm.kind = pipeline::AlarmKind::taught;
+  r->alarm.previous = r->alarm.state = diag::DiagnosisState::healthy;
+  r->alarm.windows_confirming = 20;
+  ASSERT_TRUE(dds::to_alarm(*r, a));
+  EXPECT_EQ(a.event, torsion_topics_EVENT_TEACH_IN);
+  EXPECT_EQ(a.severity, torsion_topics_SEVERITY_INFO);
+  EXPECT_STREQ(a.message, "carrier band high: teach-in complete (20 windows), healthy -> healthy");
+  // The first one is the change unknown -> healthy.
+  r->alarm.previous = diag::DiagnosisState::unknown;
+  ASSERT_TRUE(dds::to_alarm(*r, a));
+  EXPECT_EQ(a.severity, torsion_topics_SEVERITY_CLEARED);
+}
+
+TEST(DdsMapping, IndicatorsCarryTheLevelAndTheOperatingState) {
+  auto r = make_record("carrier", 3);
+  r->level = diag::AlarmLevel::alert;
+  r->band_index = -1;
+  r->out_of_band_windows = 4;
+  dds::FaultIndicators fi;
+  dds::FamilyBuffer families;
+  dds::to_fault_indicators(*r, fi, families);
+  EXPECT_EQ(fi.level, torsion_topics_LEVEL_ALERT);
+  EXPECT_FALSE(fi.in_band);
+  EXPECT_STREQ(fi.speed_band, "");
+  EXPECT_EQ(fi.out_of_band_windows, 4U);
+  auto j = dds::to_json(fi);
+  EXPECT_EQ(j["level"], "alert");
+  EXPECT_EQ(j["operating_state"]["in_band"], false);
+  EXPECT_EQ(j["operating_state"]["out_of_band_windows"], 4);
+  r->band_index = 1;
+  std::memcpy(r->band.data(), "high", 4);
+  dds::to_fault_indicators(*r, fi, families);
+  EXPECT_TRUE(fi.in_band);
+  EXPECT_EQ(dds::to_json(fi)["operating_state"]["speed_band"], "high");
 }
 
 TEST(DdsMapping, EveryEnumValueMaps) {
@@ -180,6 +269,10 @@ pipeline::StatusSnapshot make_snapshot(std::size_t sources, std::size_t channels
     c.drops.push_back({"ring_overrun_oldest", 42});
     c.baseline = "teaching";
     c.baseline_note = "baseline /var/lib/torsion/baseline-ch" + std::to_string(i) + ".json refused: chain differs";
+    c.level = i == 1 ? "danger" : "cleared";
+    c.band = i == 1 ? "high" : "";
+    c.in_band = i == 1;
+    c.out_of_band_windows = 7 * i;
     s.channels.push_back(c);
   }
   return s;
@@ -219,6 +312,14 @@ TEST(DdsMapping, StatusCarriesSourcesChannelsAndDrops) {
   EXPECT_STREQ(st.channels._buffer[1].baseline, "teaching");
   EXPECT_EQ(j["channels"][1]["baseline"]["state"], "teaching");
   EXPECT_EQ(j["channels"][1]["baseline"]["note"], "baseline /var/lib/torsion/baseline-ch1.json refused: chain differs");
+  // The alarm level and the operating state.
+  EXPECT_EQ(st.channels._buffer[1].level, torsion_topics_LEVEL_DANGER);
+  EXPECT_STREQ(st.channels._buffer[1].speed_band, "high");
+  EXPECT_EQ(st.channels._buffer[2].out_of_band_windows, 14U);
+  EXPECT_EQ(j["channels"][1]["level"], "danger");
+  EXPECT_EQ(j["channels"][1]["operating_state"]["in_band"], true);
+  EXPECT_EQ(j["channels"][0]["operating_state"]["in_band"], false);
+  EXPECT_EQ(j["channels"][2]["operating_state"]["out_of_band_windows"], 14);
 }
 
 TEST(DdsMapping, StatusBeyondTheIdlMaximaIsCountedAsTruncated) {
