@@ -114,6 +114,11 @@ class GearboxSimulator::Impl {
 
   double time_s() const noexcept { return static_cast<double>(sample_index_) / config_.simulation.output_rate_hz; }
 
+  void set_input_torque(double torque_n_m) noexcept {
+    model_.set_input_torque(torque_n_m);
+    k1_valid_ = false;  // the cached first stage holds the old torque
+  }
+
   GearboxConfig config_;
   FaultConfig faults_;
   PlanetaryModel model_;
@@ -306,6 +311,7 @@ GearboxSimulator& GearboxSimulator::operator=(GearboxSimulator&&) noexcept = def
 std::size_t GearboxSimulator::produce(std::span<CarrierSample> out) noexcept { return impl_->produce(out); }
 double GearboxSimulator::sample_rate_hz() const noexcept { return impl_->config_.simulation.output_rate_hz; }
 double GearboxSimulator::time_s() const noexcept { return impl_->time_s(); }
+void GearboxSimulator::set_input_torque(double torque_n_m) noexcept { impl_->set_input_torque(torque_n_m); }
 const SimulatorStats& GearboxSimulator::stats() const noexcept { return impl_->stats_; }
 const GearboxConfig& GearboxSimulator::config() const noexcept { return impl_->config_; }
 const FaultConfig& GearboxSimulator::faults() const noexcept { return impl_->faults_; }

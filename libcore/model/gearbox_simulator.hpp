@@ -79,6 +79,9 @@ class GearboxSimulator {
 
   [[nodiscard]] double sample_rate_hz() const noexcept;
   [[nodiscard]] double time_s() const noexcept;  // t_s of the next sample
+  // Steps the input torque T_in between produce() calls (a drive's new setpoint): the speed then
+  // follows the model's dynamics to the new torque balance, T_in (1 + Z_r/Z_s) = T_out(w).
+  void set_input_torque(double torque_n_m) noexcept;
   [[nodiscard]] const SimulatorStats& stats() const noexcept;
   [[nodiscard]] const GearboxConfig& config() const noexcept;
   [[nodiscard]] const FaultConfig& faults() const noexcept;  // with default angles resolved

@@ -82,6 +82,8 @@ class PlanetaryModel {
   // Switches spall `index` (of set_spalls) on or off and sets its depth; between steps, no
   // allocation. A planet without an active spall costs what a healthy one does.
   void set_spall_state(std::size_t index, bool active, double depth_m) noexcept;
+  // The drive's torque T_in (eq. 8's input torque) from now on: a step of its setpoint.
+  void set_input_torque(double torque_n_m) noexcept { c_.load.input_torque_n_m = torque_n_m; }
   [[nodiscard]] const std::vector<Spall>& spalls() const noexcept { return all_spalls_; }  // as set, by index
 
   [[nodiscard]] double energy(const double* y) const noexcept;

@@ -52,6 +52,21 @@ void parse_schedule(config::ObjectReader& r, SimulatorOptions& out) {
   model::parse_fault_schedule(*v, r.pointer_of("faults"), r.problems(), out.schedule);
 }
 
+// "torque_schedule": steps of the input torque at increasing simulated times.
+void parse_torque_schedule(config::ObjectReader& r, std::vector<TorqueStep>& out) {
+  const nlohmann::json* list = r.array("torque_schedule");
+  if (list == nullptr) return;
+  out.assign(list->size(), TorqueStep{});
+  for (std::size_t i = 0; i < list->size(); ++i) {
+    const std::string at = r.pointer_of("torque_schedule") + "/" + std::to_string(i);
+    config::ObjectReader step((*list)[i], at, r.problems());
+    step.required("at_s", out[i].at_s, config::Range::closed(0.0, 1e9));
+    step.required("input_torque_n_m", out[i].input_torque_n_m, config::Range::closed(1e-3, 1e5));
+    step.finish();
+    if (i > 0 && !(out[i].at_s > out[i - 1].at_s)) r.problems().add(at + "/at_s", "expected later than the step before");
+  }
+}
+
 }  // namespace
 
 bool CanOutputOptions::any_fd() const noexcept {
@@ -74,6 +89,7 @@ void parse_simulator_options(config::ObjectReader& r, SimulatorOptions& out) {
                    {"outer", FaultChoice::outer}, {"ball", FaultChoice::ball}, {"slip", FaultChoice::slip}});
   r.optional("planet", out.planet, Range::closed(1, 16));
   parse_schedule(r, out);
+  parse_torque_schedule(r, out.torque_schedule);
   std::int64_t seed = static_cast<std::int64_t>(out.seed);
   r.optional("seed", seed, Range::non_negative());
   out.seed = static_cast<std::uint64_t>(seed);
@@ -102,6 +118,9 @@ model::GearboxConfig resolve_gearbox(const SimulatorOptions& o, const std::strin
     std::error_code ec;
     if (!data_dir.empty() && std::filesystem::exists(shipped, ec)) g = model::load_gearbox_config(shipped.string());
   }
+  // The start-up solve settles on the torque in force at t = 0.
+  if (!o.torque_schedule.empty() && o.torque_schedule.front().at_s <= 0)
+    g.load.input_torque_n_m = o.torque_schedule.front().input_torque_n_m;
   if (o.has_schedule) {
     g.faults = o.schedule.faults;
     return g;
@@ -136,6 +155,10 @@ bool check_faults(const SimulatorOptions& o, const model::GearboxConfig& g, conf
   } else if (o.fault != FaultChoice::config && o.planet > g.planets) {
     r.report("planet", "the gearbox has " + std::to_string(g.planets) + " planets");
   }
+  const bool torque_steps =
+      std::any_of(o.torque_schedule.begin(), o.torque_schedule.end(), [](const TorqueStep& s) { return s.at_s > 0; });
+  if (torque_steps && o.loop_s > 0)
+    r.report("loop_s", "replays its first loop_s seconds over and over: a torque step would not take effect; use 0");
   return r.problems().size() == before;
 }
 

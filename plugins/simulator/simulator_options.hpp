@@ -14,6 +14,10 @@
 //                                 //   (simulated s), grow, several at once, e.g.
 //                                 //   [{"kind": "inner", "planet": 1, "onset_s": 60, "depth_mm": 0.05,
 //                                 //     "growth_mm_per_h": 0.5}]; [] = healthy
+//     "torque_schedule": [ ... ], // steps of the drive's input torque T_in at simulated times, e.g.
+//                                 //   [{"at_s": 40, "input_torque_n_m": 70}]: two operating points (the
+//                                 //   carrier speed follows the torque balance, w ~ sqrt(T_in) with the
+//                                 //   quadratic load); an entry at 0 replaces the gearbox file's torque
 //     "seed": 1,                  // model randomness (slip)
 //     "mode": "realtime",         // realtime: paced to the wall clock | free_running: as fast as the
 //                                 //   model runs, blocking (never dropping) when the reader is slow
@@ -47,6 +51,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "config/json_reader.hpp"
 #include "encoder/encoder_config.hpp"
@@ -72,12 +77,19 @@ struct CanOutputOptions {
   [[nodiscard]] const io::CanChannelMap* find(std::uint16_t channel) const noexcept;
 };
 
+// One step of the input torque (the "torque_schedule" option).
+struct TorqueStep {
+  double at_s = 0;             // simulated seconds; strictly increasing along the schedule
+  double input_torque_n_m = 0; // > 0
+};
+
 struct SimulatorOptions {
   std::string gearbox;
   FaultChoice fault = FaultChoice::config;
   int planet = 1;
   bool has_schedule = false;         // "faults" given: it replaces the gearbox file's faults
   model::FaultSchedule schedule;
+  std::vector<TorqueStep> torque_schedule;
   std::uint64_t seed = 1;
   Mode mode = Mode::realtime;
   double speed_factor = 1.0;

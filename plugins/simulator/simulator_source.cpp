@@ -185,7 +185,12 @@ class SimulatorSource final : public source::Source {
     std::uint64_t nonfinite_seen = 0;
     double t_first = -1.0;
     const double chunk_period_s = static_cast<double>(chunk_len) / (sim_->sample_rate_hz() * k);
+    std::size_t torque_step = 0;
     while (!stop_.load(std::memory_order_relaxed)) {
+      // The drive's torque steps fall on chunk boundaries (at most 256 samples, ~13 ms late).
+      const auto& steps = opt_.torque_schedule;
+      for (; torque_step < steps.size() && steps[torque_step].at_s <= sim_->time_s(); ++torque_step)
+        if (steps[torque_step].at_s > 0) sim_->set_input_torque(steps[torque_step].input_torque_n_m);
       next_chunk(chunk);
       counters_.bump(model_samples_, chunk_len);
       if (t_first < 0) t_first = chunk.front().t_s;

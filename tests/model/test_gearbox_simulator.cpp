@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <new>
 #include <numbers>
+#include <vector>
 
 #include "sim_helpers.hpp"
 #include "spectrum_helpers.hpp"
@@ -49,6 +50,25 @@ TEST(GearboxSimulator, SteadyCarrierSpeedFollowsTheTorqueBalance) {
   c2.load.input_torque_n_m = 200.0;
   const auto r2 = simulate(c2, 0.5);
   EXPECT_NEAR(r2.mean / (balance * std::sqrt(2.0)), 1.0, 0.01);
+}
+
+// A step of the drive's torque (the simulator plugin's torque_schedule): the model runs to the new
+// torque balance through its own dynamics, in well under a second (linearised time constant
+// J / (2 c w) ~ 0.1 s with the carrier-referred inertia).
+TEST(GearboxSimulator, ATorqueStepSettlesAtTheNewTorqueBalance) {
+  const auto c = test_config();
+  GearboxSimulator sim(c);
+  std::vector<CarrierSample> out(static_cast<std::size_t>(sim.sample_rate_hz()));  // 1 s
+  sim.produce(out);
+  sim.set_input_torque(70.0);
+  sim.produce(out);  // the transient
+  sim.produce(out);
+  double mean = 0;
+  for (const auto& s : out) mean += s.speed_rad_s;
+  mean /= static_cast<double>(out.size());
+  const double balance = std::sqrt(70.0 * (1 + 99.0 / 21.0) / 0.75);  // 23.09 rad/s
+  EXPECT_NEAR(mean / balance, 1.0, 0.01) << mean;
+  EXPECT_EQ(sim.stats().nonfinite_events, 0U);
 }
 
 TEST(GearboxSimulator, EnergyIsConservedWithoutDampingAtConstantMeshStiffness) {

@@ -49,6 +49,13 @@ if(TARGET torsion-source-simulator)
     LABELS plugins integration
     TIMEOUT 900)
   add_dependencies(test_pipeline_e2e torsion-source-simulator)
+  # Issue 11: speed bands on the virtual gearbox at two operating points (a torque schedule).
+  torsion_add_gtest(test_operating_states_e2e
+    SOURCES test_operating_states_e2e.cpp
+    LIBS torsiond_pipeline
+    LABELS plugins integration
+    TIMEOUT 600)
+  add_dependencies(test_operating_states_e2e torsion-source-simulator)
 endif()
 
 if(TARGET torsion-source-simulator)
