@@ -16,3 +16,8 @@ torsion_add_gtest(test_dds_end_to_end SOURCES test_end_to_end.cpp LIBS torsiond_
 target_compile_definitions(test_dds_end_to_end PRIVATE
   TORSION_SUB_EXE="$<TARGET_FILE:torsion-sub>" TORSIOND_EXE="$<TARGET_FILE:torsiond>")
 add_dependencies(test_dds_end_to_end torsion-sub torsiond torsion-source-simulator)
+# Issue 11: a baseline survives a restart with the fault present; re-teach and deletion teach in.
+torsion_add_gtest(test_persistence_e2e SOURCES test_persistence_e2e.cpp LIBS torsiond_dds LABELS "dds;e2e" TIMEOUT 300)
+target_compile_definitions(test_persistence_e2e PRIVATE
+  TORSION_SUB_EXE="$<TARGET_FILE:torsion-sub>" TORSIOND_EXE="$<TARGET_FILE:torsiond>")
+add_dependencies(test_persistence_e2e torsion-sub torsiond torsion-source-simulator)

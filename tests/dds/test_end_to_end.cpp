@@ -2,88 +2,14 @@
 // End to end on loopback: torsiond on the embedded virtual gearbox (configs/torsiond.json: an
 // inner-race fault on a planet bearing) → DDS → torsion-sub sees inner_race within a bounded
 // number of windows, Status reports the channel, and SIGINT stops the daemon cleanly.
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <cstdio>
-#include <fstream>
-#include <sstream>
-
 #include <gtest/gtest.h>
 
-#include "config/json_reader.hpp"
-#include "dds_test_util.hpp"
+#include "torsiond_process.hpp"
 
 namespace {
 
-namespace dds = torsion::daemon::dds;
-
-std::vector<nlohmann::json> run_sub(const std::string& args) {
-  const std::string cmd = std::string(TORSION_SUB_EXE) + " " + args + " 2>/dev/null";
-  std::vector<nlohmann::json> out;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) return out;
-  std::string text;
-  char buf[65536];
-  while (std::fgets(buf, sizeof buf, p) != nullptr) text += buf;
-  pclose(p);
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) out.push_back(nlohmann::json::parse(line));
-  return out;
-}
-
-// torsiond with configs/torsiond.json, on its own domain and partition, changed by `edit`.
-class Daemon {
- public:
-  template <class Edit>
-  explicit Daemon(Edit edit) : config_(dds::test::unique_config()) {
-    torsion::config::Problems problems;
-    doc_ = torsion::config::load_document(std::string(TORSION_SOURCE_DIR) + "/configs/torsiond.json", problems);
-    EXPECT_TRUE(problems.empty()) << problems.format("configs/torsiond.json");
-    doc_["plugin_dir"] = TORSION_PLUGIN_BUILD_DIR;
-    doc_["dds"]["domain_id"] = config_.domain_id;
-    doc_["dds"]["partition"] = config_.partition;
-    doc_["status_period_s"] = 0.5;
-    edit(doc_);
-    path_ = std::string(TORSION_BINARY_DIR) + "/tests/dds/e2e-" + std::to_string(getpid()) + "-" +
-            std::to_string(config_.domain_id) + ".json";
-    std::ofstream(path_) << doc_.dump(2);
-    pid_ = fork();
-    if (pid_ == 0) {
-      execl(TORSIOND_EXE, TORSIOND_EXE, "--config", path_.c_str(), "--log-level", "warn", static_cast<char*>(nullptr));
-      _exit(127);
-    }
-  }
-  ~Daemon() {
-    if (pid_ > 0 && exit_status_ < 0) (void)stop();
-    std::remove(path_.c_str());
-  }
-  Daemon(const Daemon&) = delete;
-  Daemon& operator=(const Daemon&) = delete;
-
-  [[nodiscard]] bool started() const { return pid_ > 0; }
-  [[nodiscard]] const nlohmann::json& config() const { return doc_; }
-  // torsion-sub's arguments that select this daemon's domain and partition.
-  [[nodiscard]] std::string where() const {
-    return " --domain " + std::to_string(config_.domain_id) + " --partition " + config_.partition;
-  }
-  // SIGINT and wait: the wait status.
-  int stop() {
-    kill(pid_, SIGINT);
-    int wstatus = 0;
-    waitpid(pid_, &wstatus, 0);
-    exit_status_ = wstatus;
-    return wstatus;
-  }
-
- private:
-  dds::DdsConfig config_;
-  nlohmann::json doc_;
-  std::string path_;
-  pid_t pid_ = -1;
-  int exit_status_ = -1;
-};
+using torsion::daemon::dds::test::Daemon;
+using torsion::daemon::dds::test::run_sub;
 
 // The shipped config starts healthy and the spall appears at 60 s (docs/model.md, "A fault that
 // develops"); here the inner-race spall is there from the start, so the first windows show it.
