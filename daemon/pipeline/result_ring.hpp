@@ -24,16 +24,16 @@ inline constexpr std::size_t kRecordNameLength = 32;  // app::kMaxNameLength
 // window, the end of a band's teach-in, or an operator's re-teach (torsiond --reteach).
 enum class AlarmKind : std::uint8_t { state_change, level_change, taught, reteach };
 
-struct AlarmEvent {
+struct AlarmEvent {  // the first six members keep their order: brace-initialised by older code
   bool present = false;
-  AlarmKind kind = AlarmKind::state_change;
   diag::DiagnosisState previous = diag::DiagnosisState::unknown;
   diag::DiagnosisState state = diag::DiagnosisState::unknown;
-  diag::AlarmLevel previous_level = diag::AlarmLevel::cleared;
-  diag::AlarmLevel level = diag::AlarmLevel::cleared;
   double confidence = 0.0;                // of the new state, [0, 1]
   std::uint32_t windows_confirming = 0;   // windows that agreed before the change (hysteresis)
   std::uint64_t alarm_index = 0;          // 1-based, alarms raised on this channel since start
+  AlarmKind kind = AlarmKind::state_change;
+  diag::AlarmLevel previous_level = diag::AlarmLevel::cleared;
+  diag::AlarmLevel level = diag::AlarmLevel::cleared;
   std::int8_t fault = -1;                 // score index the change is about (diag::StateChange::fault)
   double score_db = 0.0;                  // that score in this window
   double threshold_db = 0.0;              // the threshold it crossed
