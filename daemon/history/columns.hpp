@@ -40,7 +40,7 @@ struct Column {
   const char* meaning;  // unit and where it comes from
 };
 
-inline constexpr std::size_t kColumnCount = 20;
+inline constexpr std::size_t kColumnCount = 23;
 inline constexpr std::size_t kWindowIndexColumn = 0;  // "window_index", also kept with each event
 
 [[nodiscard]] std::span<const Column> columns() noexcept;
@@ -52,6 +52,12 @@ struct HistoryEvent {
   std::uint8_t state = 0;
   double confidence = 0.0;
   std::uint32_t windows_confirming = 0;
+  std::uint8_t kind = 0;      // pipeline::AlarmKind
+  std::uint8_t level = 0;     // diag::AlarmLevel after the event
+  bool has_score = false;     // score, threshold and baseline below are the change's (dB)
+  double score_db = 0.0;
+  double threshold_db = 0.0;
+  double baseline_db = 0.0;
 };
 
 // One window, fixed size, handed from the analysis thread to the writer thread.

@@ -59,6 +59,12 @@ constexpr ColumnDef kDefs[] = {
      [](const AnalysisRecord& r) noexcept { return static_cast<double>(r.result.flags); }},
     {{"window_flags", T::integer, A::nonzero, "io::WindowFlag bits: gap, disorder, bad sample"},
      [](const AnalysisRecord& r) noexcept { return static_cast<double>(r.window_flags); }},
+    {{"level", T::integer, A::nonzero, "alarm level of the health after the window: 0 cleared, 1 alert, 2 danger"},
+     [](const AnalysisRecord& r) noexcept { return static_cast<double>(static_cast<int>(r.level)); }},
+    {{"speed_band", T::integer, A::none, "the window's speed band (0 without bands), -1: in none, not judged"},
+     [](const AnalysisRecord& r) noexcept { return static_cast<double>(r.band_index); }},
+    {{"out_of_band_windows", T::integer, A::none, "windows in no speed band so far on the channel"},
+     [](const AnalysisRecord& r) noexcept { return static_cast<double>(r.out_of_band_windows); }},
     {{"latency_ms", T::real, A::min_mean_max, "window complete to result pushed: the daemon's cost of the window, ms"},
      [](const AnalysisRecord& r) noexcept { return r.latency_ms; }},
 };
@@ -87,6 +93,12 @@ HistoryRow make_history_row(const AnalysisRecord& record) noexcept {
     row.event.state = static_cast<std::uint8_t>(record.alarm.state);
     row.event.confidence = record.alarm.confidence;
     row.event.windows_confirming = record.alarm.windows_confirming;
+    row.event.kind = static_cast<std::uint8_t>(record.alarm.kind);
+    row.event.level = static_cast<std::uint8_t>(record.alarm.level);
+    row.event.has_score = record.alarm.fault >= 0;
+    row.event.score_db = record.alarm.score_db;
+    row.event.threshold_db = record.alarm.threshold_db;
+    row.event.baseline_db = record.alarm.baseline_db;
   }
   return row;
 }

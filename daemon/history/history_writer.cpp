@@ -12,6 +12,8 @@
 #include <spdlog/spdlog.h>
 
 #include "daemon/history/schema.hpp"
+#include "daemon/pipeline/result_ring.hpp"
+#include "diag/alarm_levels.hpp"
 #include "diag/window_result.hpp"
 
 namespace torsion::daemon::history {
@@ -31,10 +33,25 @@ namespace {
 
 const char* state_name(std::uint8_t s) noexcept { return diag::to_string(static_cast<diag::DiagnosisState>(s)); }
 
+// The events table's kind of an Alarm event (docs/history.md).
+const char* event_kind(const HistoryEvent& e) noexcept {
+  switch (static_cast<pipeline::AlarmKind>(e.kind)) {
+    case pipeline::AlarmKind::state_change: return "health";
+    case pipeline::AlarmKind::level_change: return "level";
+    case pipeline::AlarmKind::taught: return "teach_in";
+    case pipeline::AlarmKind::reteach: return "reteach";
+  }
+  return "health";
+}
+
 std::string health_reason(const HistoryEvent& e) {
-  char text[160];
-  std::snprintf(text, sizeof text, "%s -> %s after %u confirming windows (confidence %.2f)", state_name(e.previous),
-                state_name(e.state), e.windows_confirming, e.confidence);
+  char text[240];
+  const char* level = diag::to_string(static_cast<diag::AlarmLevel>(e.level));
+  int n = std::snprintf(text, sizeof text, "%s -> %s (%s) after %u confirming windows (confidence %.2f)",
+                        state_name(e.previous), state_name(e.state), level, e.windows_confirming, e.confidence);
+  if (e.has_score && n > 0 && static_cast<std::size_t>(n) < sizeof text)
+    std::snprintf(text + n, sizeof text - static_cast<std::size_t>(n), ": score %.1f dB, threshold %.1f, baseline %.1f",
+                  e.score_db, e.threshold_db, e.baseline_db);
   return text;
 }
 
@@ -140,7 +157,7 @@ void HistoryWriter::write_batch(std::size_t rows) {
       c.in_batch = true;
     }
     insert(r);
-    if (r.event.present) insert_event(r, "health", health_reason(r.event));
+    if (r.event.present) insert_event(r, event_kind(r.event), health_reason(r.event));
   }
   db_->exec("COMMIT");
   for (auto& c : channels_) {
@@ -173,7 +190,7 @@ void HistoryWriter::insert(const HistoryRow& row) {
 
 void HistoryWriter::insert_event(const HistoryRow& row, const char* kind, const std::string& reason) {
   Statement& s = *insert_event_;
-  const bool health = row.event.present && std::strcmp(kind, "health") == 0;
+  const bool health = row.event.present && std::strcmp(kind, "start") != 0;
   s.bind(1, channels_[row.channel]->id);
   s.bind(2, row.t_ns);
   s.bind(3, std::string_view(kind));
