@@ -155,13 +155,24 @@ class Daemon {
     }
   }
 
-  // True while the pipeline progresses. Logs the transitions.
+  // True while the pipeline progresses and no plugin call hangs (progress_watchdog.hpp). Logs the
+  // transitions.
   bool check_progress(Clock::time_point now) {
-    const bool healthy = watchdog_->update(parts_->progress(), now);
+    using Verdict = ProgressWatchdog::Verdict;
+    const auto hung_for = parts_->longest_plugin_call();
+    const Verdict verdict = watchdog_->judge(parts_->progress(), hung_for, now);
+    const bool healthy = verdict == Verdict::progressing;
     if (!healthy && !stalled_) {
-      spdlog::error("pipeline stalled: no progress for {:.1f} s (watchdog_stall_s {}); no more watchdog pings",
-                    std::chrono::duration<double>(watchdog_->since_advance(now)).count(), cfg_.watchdog_stall_s);
-      notifier_.status("stalled: no pipeline progress");
+      if (verdict == Verdict::plugin_call_hung) {
+        spdlog::error("source plugin call has not returned for {:.1f} s (watchdog_stall_s {}): an acquisition "
+                      "thread hangs; no more watchdog pings",
+                      std::chrono::duration<double>(hung_for).count(), cfg_.watchdog_stall_s);
+        notifier_.status("stalled: a source plugin call does not return");
+      } else {
+        spdlog::error("pipeline stalled: no progress for {:.1f} s (watchdog_stall_s {}); no more watchdog pings",
+                      std::chrono::duration<double>(watchdog_->since_advance(now)).count(), cfg_.watchdog_stall_s);
+        notifier_.status("stalled: no pipeline progress");
+      }
     } else if (healthy && stalled_) {
       spdlog::warn("pipeline progresses again; watchdog pings resume");
       notifier_.status(running_status());

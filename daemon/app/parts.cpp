@@ -37,6 +37,7 @@ void Parts::stop() noexcept {
 }
 
 std::uint64_t Parts::progress() const noexcept { return impl_->pipeline.progress(); }
+std::chrono::nanoseconds Parts::longest_plugin_call() const noexcept { return impl_->pipeline.longest_plugin_call(); }
 
 std::string Parts::status_line() const {
   const pipeline::StatusSnapshot snapshot = impl_->pipeline.status();

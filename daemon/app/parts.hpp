@@ -4,6 +4,7 @@
 // dds::Publisher (result ring → topics) — behind one start/stop interface for the lifecycle, which
 // keeps their order right. The parts' headers (DDS, plugin ABI) stay out of this one.
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -26,6 +27,8 @@ class Parts {
 
   // The pipeline's progress counter (pipeline::Pipeline::progress) for the stall watchdog.
   [[nodiscard]] std::uint64_t progress() const noexcept;
+  // The longest source plugin call now in progress (pipeline::Pipeline::longest_plugin_call).
+  [[nodiscard]] std::chrono::nanoseconds longest_plugin_call() const noexcept;
   // One line of counters for the periodic status log.
   [[nodiscard]] std::string status_line() const;
 

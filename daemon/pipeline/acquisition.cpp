@@ -363,6 +363,11 @@ RunState Acquisition::state() const noexcept {
   return st;
 }
 
+std::int64_t Acquisition::in_call_for_ns() const noexcept {
+  const std::int64_t since = shared_->in_call_since_ns.load(std::memory_order_relaxed);
+  return since == 0 ? 0 : std::max<std::int64_t>(0, steady_ns() - since);
+}
+
 SourceStatus Acquisition::status() const {
   const Shared& s = *shared_;
   SourceStatus out;

@@ -44,6 +44,9 @@ class Acquisition {
   [[nodiscard]] SourceStatus status() const;
   [[nodiscard]] std::uint64_t heartbeat() const noexcept { return heartbeat_.load(std::memory_order_relaxed); }
   [[nodiscard]] RunState state() const noexcept;
+  // How long the plugin's read() now in progress has lasted; 0 when the thread is not inside one.
+  // read() waits at most Timing::read_timeout_ms, so anything much longer is a wedged call.
+  [[nodiscard]] std::int64_t in_call_for_ns() const noexcept;
 
  struct Shared;  // state the thread owns; outlives this object if the thread is abandoned
 

@@ -178,6 +178,12 @@ std::uint64_t Pipeline::progress() const noexcept {
   return sum;
 }
 
+std::chrono::nanoseconds Pipeline::longest_plugin_call() const noexcept {
+  std::int64_t longest = 0;
+  for (const auto& s : sources_) longest = std::max(longest, s->in_call_for_ns());
+  return std::chrono::nanoseconds(longest);
+}
+
 StatusSnapshot Pipeline::status() const {
   StatusSnapshot st;
   st.timestamp_ns = realtime_ns();

@@ -16,6 +16,7 @@
 // error) does not stop the daemon: it is logged, its source and channels report state `failed`,
 // and every other source and channel runs.
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -50,9 +51,12 @@ class Pipeline {
   void stop() noexcept;
 
   // Advances while every analysis thread cycles (each loops at least every idle_sleep, data or
-  // not), so a wedged analysis thread stops it; a silent or wedged *source* does not (it shows as
-  // stalled in status()). With no channels: the acquisition threads' loop count.
+  // not), so a wedged analysis thread stops it; a silent source does not (it shows as stalled in
+  // status()). With no channels: the acquisition threads' loop count.
   [[nodiscard]] std::uint64_t progress() const noexcept;
+  // The longest plugin read() now in progress over all sources (0 when none is inside one): a
+  // source thread wedged in its plugin, which progress() does not see while analysis cycles.
+  [[nodiscard]] std::chrono::nanoseconds longest_plugin_call() const noexcept;
 
   // Single consumer: the publisher.
   [[nodiscard]] ResultRing& results() noexcept { return *results_; }

@@ -16,3 +16,11 @@ foreach(t torsiond_cli torsiond_lifecycle)
 endforeach()
 
 torsion_add_gtest(test_baseline_store SOURCES test_baseline_store.cpp LIBS torsiond_app LABELS daemon)
+
+# What the watchdog covers: a silent source keeps the pings going, a hung plugin call stops them.
+torsion_add_gtest(test_torsiond_watchdog SOURCES test_torsiond_watchdog.cpp
+                  LIBS torsiond_test_process nlohmann_json::nlohmann_json
+                  LABELS daemon TIMEOUT 120)
+target_compile_definitions(test_torsiond_watchdog PRIVATE TORSIOND_PATH="$<TARGET_FILE:torsiond>"
+                           TORSION_TEST_PLUGIN_DIR="${PROJECT_BINARY_DIR}/tests/plugins/modules")
+add_dependencies(test_torsiond_watchdog torsiond torsion-source-test_stall)

@@ -33,3 +33,29 @@ TEST(ProgressWatchdog, CounterWrapOrResetCountsAsProgress) {
   EXPECT_TRUE(w.update(3, t0 + 1900ms));
   EXPECT_FALSE(w.update(3, t0 + 2s));
 }
+
+// Issue 14: the watchdog covers torsiond's threads, not its inputs. A plugin read() that does not
+// return is a hung thread even while the analysis threads keep the progress counter moving.
+TEST(ProgressWatchdog, AHungPluginCallStopsThePingsWhileAnalysisProgresses) {
+  using Verdict = ProgressWatchdog::Verdict;
+  const auto t0 = ProgressWatchdog::Clock::time_point{} + 1h;
+  ProgressWatchdog w(10s, 0, t0);
+  EXPECT_EQ(w.judge(1, 50ms, t0 + 1s), Verdict::progressing) << "a read() waiting for its timeout";
+  EXPECT_EQ(w.judge(2, 10s, t0 + 2s), Verdict::progressing) << "the limit itself is still healthy";
+  EXPECT_EQ(w.judge(3, 10s + 1ms, t0 + 3s), Verdict::plugin_call_hung);
+  EXPECT_EQ(w.judge(4, 0s, t0 + 4s), Verdict::progressing) << "the call returned: pings resume";
+}
+
+TEST(ProgressWatchdog, ASilentSourceKeepsThePingsGoing) {
+  // Silent: read() returns every timeout with no data, so no call lasts long and analysis cycles.
+  const auto t0 = ProgressWatchdog::Clock::time_point{} + 1h;
+  ProgressWatchdog w(10s, 0, t0);
+  for (int i = 1; i <= 600; ++i)
+    EXPECT_EQ(w.judge(static_cast<std::uint64_t>(i), 50ms, t0 + i * 100ms), ProgressWatchdog::Verdict::progressing);
+}
+
+TEST(ProgressWatchdog, AStalledAnalysisIsReportedFirst) {
+  const auto t0 = ProgressWatchdog::Clock::time_point{} + 1h;
+  ProgressWatchdog w(1s, 7, t0);
+  EXPECT_EQ(w.judge(7, 5s, t0 + 2s), ProgressWatchdog::Verdict::analysis_stalled);
+}

@@ -1,5 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // A source that starts fine and then never delivers: read() honours its timeout and returns TIMEOUT.
+// With "hang_after_reads": N, the read() after N such calls never returns (a plugin wedged in a
+// driver call), for the watchdog tests (tests/daemon/test_torsiond_watchdog.cpp).
+#include <cstddef>
 #include <thread>
 
 #include "source/plugin.hpp"
@@ -8,6 +11,7 @@ namespace {
 class TestStall final : public torsion::source::Source {
  public:
   TestStall(torsion::config::ObjectReader& r, const torsion::source::HostContext& /*host*/) {
+    r.optional("hang_after_reads", hang_after_reads_, torsion::config::Range::non_negative());
     r.finish();
     torsion::source::ChannelInfo c;
     c.name = "silent";
@@ -19,6 +23,8 @@ class TestStall final : public torsion::source::Source {
   void start() override {}
   torsion::source::ReadStatus read(std::span<torsion_sample>, std::size_t& count,
                                    std::chrono::milliseconds timeout) override {
+    if (hang_after_reads_ > 0 && ++reads_ > hang_after_reads_)
+      for (;;) std::this_thread::sleep_for(std::chrono::hours(1));
     std::this_thread::sleep_for(timeout);
     count = 0;
     return torsion::source::ReadStatus::timeout;
@@ -28,7 +34,9 @@ class TestStall final : public torsion::source::Source {
 
  private:
   std::vector<torsion::source::ChannelInfo> channels_;
+  std::size_t hang_after_reads_ = 0;
+  std::size_t reads_ = 0;
 };
 }  // namespace
 
-TORSION_SOURCE_PLUGIN(TestStall, "test_stall", "1.0", "test: never delivers")
+TORSION_SOURCE_PLUGIN(TestStall, "test_stall", "1.0", "test: never delivers (or hangs in read())")
