@@ -39,7 +39,7 @@ if(TORSION_SYSTEMD_NSPAWN AND TARGET torsiond AND TARGET torsion-sub AND TARGET 
   add_dependencies(systemd_nspawn_root ${nspawn_targets})
 
   add_test(NAME systemd.nspawn
-    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/nspawn_test.py
+    COMMAND /usr/bin/python3 -B ${CMAKE_CURRENT_SOURCE_DIR}/nspawn_test.py
             --root ${TORSION_NSPAWN_CACHE}/root
             --root-error ${TORSION_NSPAWN_CACHE}/rootfs-error.txt
             --build-dir ${PROJECT_BINARY_DIR}
