@@ -51,6 +51,15 @@ class Checks:
     def main_pid(self):
         return int(self.c.show(UNIT, "MainPID")["MainPID"])
 
+    def settled(self, timeout_s=20):
+        """ActiveState and MainPID once the unit is out of "reloading" (RELOADING=1 until READY=1)."""
+        deadline = time.monotonic() + timeout_s
+        while True:
+            s = self.c.show(UNIT, "ActiveState", "MainPID")
+            if s["ActiveState"] != "reloading" or time.monotonic() > deadline:
+                return s
+            time.sleep(0.2)
+
     def journal(self, *filters):
         """The daemon's journal entries of this boot (JSON objects), optionally filtered."""
         out = self.c.run("journalctl", "-b", "-o", "json", "--no-pager", *filters).stdout
@@ -148,9 +157,10 @@ class Checks:
         doc["status_period_s"] = 2.0
         self.write_config(doc)
         res = self.c.run("systemctl", "reload", UNIT, check=False, timeout=60)
-        s = self.c.show(UNIT, "ActiveState", "MainPID")
+        s = self.settled()
         self.expect(res.returncode == 0 and int(s["MainPID"]) == pid and s["ActiveState"] == "active",
-                    f"reload with a valid config: exit {res.returncode}, pid {pid} -> {s['MainPID']}")
+                    f"reload with a valid config: exit {res.returncode}, {s['ActiveState']}, "
+                    f"pid {pid} -> {s['MainPID']}")
         self.expect(self.wait_for_line(pid, "reloaded:", 20) is not None, "journal: 'reloaded:' from the same pid")
 
     def reload_invalid(self, original):
@@ -160,14 +170,14 @@ class Checks:
         doc["no_such_key"] = 1
         self.write_config(doc)
         res = self.c.run("systemctl", "reload", UNIT, check=False, timeout=60)
-        s = self.c.show(UNIT, "ActiveState", "MainPID")
+        s = self.settled()
         self.expect(res.returncode != 0 and int(s["MainPID"]) == pid and s["ActiveState"] == "active",
                     f"reload with an invalid config refused by ExecReload: exit {res.returncode}, "
                     f"{s['ActiveState']}, pid {pid} -> {s['MainPID']}")
         # The daemon's own check, for a SIGHUP that bypasses ExecReload (kill -HUP, torsiond --reteach).
         self.c.run("systemctl", "kill", "--kill-whom=main", "--signal=SIGHUP", UNIT)
         refused = self.wait_for_line(pid, "reload refused", 20)
-        s = self.c.show(UNIT, "ActiveState", "MainPID")
+        s = self.settled()
         self.expect(refused is not None and int(s["MainPID"]) == pid and s["ActiveState"] == "active",
                     f"SIGHUP with an invalid config: {refused['MESSAGE'] if refused else 'no refusal logged'}; "
                     f"{s['ActiveState']}, pid {s['MainPID']}")
