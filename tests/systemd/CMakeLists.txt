@@ -30,13 +30,16 @@ if(TORSION_SYSTEMD_NSPAWN AND TARGET torsiond AND TARGET torsion-sub AND TARGET 
   foreach(t ${nspawn_targets})
     list(APPEND nspawn_elves $<TARGET_FILE:${t}>)
   endforeach()
-  # A failed debootstrap does not break the build: it is recorded, and the test skips with it.
-  add_custom_target(systemd_nspawn_root ALL
-    COMMAND sh -c "'${CMAKE_CURRENT_SOURCE_DIR}/make-rootfs.sh' \"$@\" || echo 'systemd_nspawn_root: WARNING: no Debian root; the systemd.nspawn test will skip'"
+  # Checked again only when one of those files changes. A failed debootstrap does not break the
+  # build: it is recorded, the check runs again next build, and the test skips with the reason.
+  set(nspawn_checked ${TORSION_NSPAWN_CACHE}/root.checked)
+  add_custom_command(OUTPUT ${nspawn_checked}
+    COMMAND sh -c "'${CMAKE_CURRENT_SOURCE_DIR}/make-rootfs.sh' \"$@\" && touch '${nspawn_checked}' || echo 'systemd_nspawn_root: WARNING: no Debian root; the systemd.nspawn test will skip'"
             make-rootfs ${TORSION_NSPAWN_CACHE} ${nspawn_elves}
+    DEPENDS ${nspawn_targets} ${CMAKE_CURRENT_SOURCE_DIR}/make-rootfs.sh
     COMMENT "systemd: Debian 12 root for the nspawn test (debootstrap once per build tree)"
     VERBATIM)
-  add_dependencies(systemd_nspawn_root ${nspawn_targets})
+  add_custom_target(systemd_nspawn_root ALL DEPENDS ${nspawn_checked})
 
   add_test(NAME systemd.nspawn
     COMMAND /usr/bin/python3 -B ${CMAKE_CURRENT_SOURCE_DIR}/nspawn_test.py
