@@ -29,6 +29,7 @@ STATE_DIR = "/var/lib/private/torsion"  # StateDirectory=torsion under DynamicUs
 # not shrink (a baseline is kept as it is; a history only grows).
 STATE_FILES = [
     "baseline-carrier.json",
+    "history.sqlite",
 ]
 TEACH_IN_TIMEOUT_S = 120  # 20 windows at 1.5 s, on a loaded machine
 STABLE_S = 60
