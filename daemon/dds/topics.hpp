@@ -21,10 +21,11 @@ namespace torsion::daemon::dds {
 
 enum class TopicKind { kIndicators, kSpectra, kStatus, kAlarms };
 
-inline constexpr std::string_view kIndicatorsTopic = "torsion/indicators";
-inline constexpr std::string_view kSpectraTopic = "torsion/spectra";
-inline constexpr std::string_view kStatusTopic = "torsion/status";
-inline constexpr std::string_view kAlarmsTopic = "torsion/alarms";
+// The names are IDL constants: the version in them changes with the @final types (docs/topics.md).
+inline constexpr std::string_view kIndicatorsTopic = torsion_topics_kIndicatorsTopic;
+inline constexpr std::string_view kSpectraTopic = torsion_topics_kSpectraTopic;
+inline constexpr std::string_view kStatusTopic = torsion_topics_kStatusTopic;
+inline constexpr std::string_view kAlarmsTopic = torsion_topics_kAlarmsTopic;
 
 using FaultIndicators = torsion_topics_FaultIndicators;
 using OrderSpectrum = torsion_topics_OrderSpectrum;
