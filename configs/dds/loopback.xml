@@ -20,5 +20,10 @@
         <Peer address="127.0.0.1"/>
       </Peers>
     </Discovery>
+    <Internal>
+      <!-- Key hashes in outgoing data (torsiond adds this to every profile): Fast DDS readers
+           then see a participant and its writers leave at once, not at lease expiry. -->
+      <GenerateKeyhash>true</GenerateKeyhash>
+    </Internal>
   </Domain>
 </CycloneDDS>

@@ -23,5 +23,10 @@
         <!-- <Peer address="192.168.10.20"/>  the dashboard PC, when multicast is not allowed -->
       </Peers>
     </Discovery>
+    <Internal>
+      <!-- Key hashes in outgoing data (torsiond adds this to every profile): Fast DDS readers
+           then see a participant and its writers leave at once, not at lease expiry. -->
+      <GenerateKeyhash>true</GenerateKeyhash>
+    </Internal>
   </Domain>
 </CycloneDDS>

@@ -113,6 +113,14 @@ std::string loopback_profile_xml() {
          "</Domain></CycloneDDS>";
 }
 
+std::string interop_xml() {
+  // Key hashes in every keyed sample, the SPDP/SEDP disposals at shutdown included: Fast DDS 2.9
+  // identifies a disposed participant or writer only by the key hash, so without it a Fast DDS
+  // reader notices that torsiond left only when the lease runs out (docs/topics.md).
+  return "<CycloneDDS><Domain id=\"any\"><Internal><GenerateKeyhash>true</GenerateKeyhash></Internal>"
+         "</Domain></CycloneDDS>";
+}
+
 std::string security_xml(const SecurityConfig& s) {
   if (!s.enabled) return {};
   const std::string dir = s.plugin_dir.empty() ? kDefaultSecurityPluginDir : s.plugin_dir;
@@ -156,7 +164,7 @@ std::string domain_config_string(const DdsConfig& config) {
       xml = end == std::string::npos ? std::string() : xml.substr(end + 2);
     }
   }
-  return xml + security_xml(config.security);
+  return xml + interop_xml() + security_xml(config.security);
 }
 
 std::string node_name(const DdsConfig& config) {

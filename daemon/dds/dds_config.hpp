@@ -46,11 +46,15 @@ void parse_dds_config(torsion::config::ObjectReader& r, DdsConfig& out);
 // automatic participant index up to 50 participants per host.
 [[nodiscard]] std::string loopback_profile_xml();
 
+// The fragment every domain gets, whatever its profile: key hashes in outgoing data, so that
+// other vendors' readers see torsiond's participant and writers leave at shutdown.
+[[nodiscard]] std::string interop_xml();
+
 // The security fragment (<Security>...</Security>) for the config, or "" when disabled.
 [[nodiscard]] std::string security_xml(const SecurityConfig& security);
 
 // The complete configuration string for dds_create_domain(): the loopback profile or the named
-// profile file, plus the security fragment. Throws std::runtime_error when a profile is unreadable.
+// profile file, plus the interop fragment and the security fragment. Throws std::runtime_error when a profile is unreadable.
 [[nodiscard]] std::string domain_config_string(const DdsConfig& config);
 
 // The Status key: config.node, or the host name when empty.

@@ -90,7 +90,18 @@ TEST(DdsConfig, LoopbackProfilePinsEverythingToLo) {
   EXPECT_NE(xml.find("<ParticipantIndex>auto</ParticipantIndex>"), std::string::npos);
   EXPECT_NE(xml.find("<MaxAutoParticipantIndex>50</MaxAutoParticipantIndex>"), std::string::npos);
   DdsConfig c;
-  EXPECT_EQ(dds::domain_config_string(c), xml);
+  EXPECT_EQ(dds::domain_config_string(c), xml + dds::interop_xml());
+}
+
+// Issue 12: without key hashes a Fast DDS reader noticed torsiond's shutdown only at lease expiry.
+TEST(DdsConfig, EveryProfileGetsKeyHashesForOtherVendors) {
+  EXPECT_NE(dds::interop_xml().find("<GenerateKeyhash>true</GenerateKeyhash>"), std::string::npos);
+  const std::string path = temp_file("torsion-rig.xml", "<CycloneDDS><Domain id=\"any\"/></CycloneDDS>\n");
+  DdsConfig c;
+  const auto p = parse({{"network", path}}, c);
+  ASSERT_TRUE(p.empty()) << p.format("t");
+  EXPECT_NE(dds::domain_config_string(c).find(dds::interop_xml()), std::string::npos);
+  std::filesystem::remove(path);
 }
 
 TEST(DdsConfig, ProfileFileIsReadWithoutItsXmlDeclaration) {
