@@ -5,8 +5,8 @@
        - one UDPv4 transport, whitelisted to 127.0.0.1; the builtin transports (UDPv4 on every
          interface and shared memory) are disabled;
        - no multicast: discovery and data use explicit unicast locators on 127.0.0.1, and the
-         initial peers are 127.0.0.1 (Fast DDS tries participant indices 0..4 there, torsiond's
-         Cyclone participants announce themselves to indices 0..50, so either side finds the other).
+         initial peers are 127.0.0.1 (Fast DDS tries the first 4 participant indices there,
+         torsiond's Cyclone participants indices 0..50, so either side finds the other).
      Use: DomainParticipantFactory::load_XML_profiles_file("fastdds-loopback.xml") and
      create_participant_with_profile(domain, "torsion"), or FASTRTPS_DEFAULT_PROFILES_FILE. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">

@@ -134,6 +134,10 @@ def check_loopback_only(pid):
     wrong = [b for b in bound if not b.startswith("0100007F:")]
     if wrong:
         fail("Fast DDS sockets bound beyond 127.0.0.1: %s" % wrong)
+    if not in_private_netns():  # the host's table lists every other program's groups too
+        print("loopback: %d Fast DDS UDP sockets, all on 127.0.0.1; multicast not checked outside a "
+              "private namespace" % len(bound), flush=True)
+        return
     with open("/proc/net/igmp") as f:
         groups = [line.split()[0] for line in f if line.startswith("\t\t")]
     joined = [g for g in groups if g != "010000E0"]  # 224.0.0.1, every interface's all-hosts group
