@@ -3,6 +3,7 @@
 #   interop.fastdds  a Fast DDS subscriber generated from the shipped IDL by Debian's fastddsgen,
 #                    built against Debian's libfastrtps, receives torsiond's indicators and status
 #                    on loopback; its values must equal torsion-sub's (docs/topics.md).
+#   interop.dbc      configs/can/torsion.dbc decodes torsion-canplay's frames (docs/can-wire-format.md).
 # Without their Debian packages (scripts/install-deps installs them) the tests are still declared
 # and skip themselves, naming what is missing.
 find_program(TORSION_FASTDDSGEN fastddsgen)
@@ -16,6 +17,22 @@ if(NOT TORSION_FASTDDSGEN)
 endif()
 if(NOT TARGET fastrtps OR NOT TARGET fastcdr)
   list(APPEND _missing "libfastrtps-dev/libfastcdr-dev")
+endif()
+
+# DBC decode test (docs/can-wire-format.md, "DBC"): torsion-canplay's candump logs decoded with
+# configs/can/torsion.dbc by python3-can and python3-canmatrix (scripts/install-deps).
+execute_process(COMMAND ${TORSION_DEBIAN_PYTHON3} -c "import can, canmatrix"
+                RESULT_VARIABLE _no_can_python OUTPUT_QUIET ERROR_QUIET)
+if(_no_can_python)
+  add_test(NAME interop.dbc
+           COMMAND ${CMAKE_COMMAND} -E echo "SKIP: python3-can or python3-canmatrix not installed (scripts/install-deps)")
+  set_tests_properties(interop.dbc PROPERTIES SKIP_REGULAR_EXPRESSION "SKIP:" LABELS interop)
+else()
+  add_test(NAME interop.dbc
+           COMMAND ${TORSION_DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_dbc_decode.py
+                   --canplay $<TARGET_FILE:torsion-canplay> --dbc ${PROJECT_SOURCE_DIR}/configs/can/torsion.dbc
+                   --work-dir ${CMAKE_CURRENT_BINARY_DIR}/dbc)
+  set_tests_properties(interop.dbc PROPERTIES TIMEOUT 120 LABELS "interop;can")
 endif()
 
 set(_driver ${CMAKE_CURRENT_SOURCE_DIR}/run_fastdds_interop.py)
