@@ -3,8 +3,8 @@
 // XML profile, for the cross-vendor test (docs/topics.md, "Other DDS implementations").
 // It reads torsion/indicators and torsion/status with the documented QoS and prints one JSON
 // line per sample in torsion-sub's layout, plus discovery events:
-//   {"event": "participant_discovered" | "participant_removed" | "participant_dropped", ...}
-//   {"event": "writer_matched" | "writer_unmatched", "topic": ...}
+//   {"event": "participant_discovered" | "participant_removed" | "participant_dropped", "guid_prefix": ...}
+//   {"event": "writer_matched" | "writer_unmatched", "topic": ..., "guid_prefix": (the writer's participant)}
 // removed = the remote participant announced that it left; dropped = its lease expired.
 // Exit status: 0 when the counts arrived (and, with --until-unmatched, every writer left);
 // 3 at --timeout first; 2 on bad arguments; 1 on a DDS error.
@@ -22,6 +22,7 @@
 #include <chrono>
 #include <iostream>
 #include <mutex>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -41,6 +42,13 @@ using nlohmann::json;
 std::int64_t realtime_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
       .count();
+}
+
+// The participant part of a GUID, which ties a writer to the participant that owns it.
+std::string prefix_text(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) {
+  std::ostringstream out;
+  out << prefix;
+  return out.str();
 }
 
 // Fast DDS calls the listeners on its own threads: one line at a time on stdout.
@@ -71,7 +79,7 @@ class ParticipantEvents : public fdds::DomainParticipantListener {
                        : info.status == Info::REMOVED_PARTICIPANT  ? "participant_removed"
                        : info.status == Info::DROPPED_PARTICIPANT  ? "participant_dropped"
                                                                    : nullptr;
-    if (what != nullptr) emit({{"event", what}, {"name", info.info.m_participantName.to_string()}});
+    if (what != nullptr) emit({{"event", what}, {"guid_prefix", prefix_text(info.info.m_guid.guidPrefix)}});
   }
 };
 
@@ -81,8 +89,9 @@ class ReaderEvents : public fdds::DataReaderListener {
   void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
     matched_.store(s.current_count);
     if (s.current_count_change > 0) ever_matched_.store(true);
+    const auto writer = eprosima::fastrtps::rtps::iHandle2GUID(s.last_publication_handle);
     emit({{"event", s.current_count_change > 0 ? "writer_matched" : "writer_unmatched"},
-          {"topic", topic_}, {"matched", s.current_count}});
+          {"topic", topic_}, {"matched", s.current_count}, {"guid_prefix", prefix_text(writer.guidPrefix)}});
   }
   void on_requested_incompatible_qos(fdds::DataReader*, const fdds::RequestedIncompatibleQosStatus& s) override {
     emit({{"event", "incompatible_qos"}, {"topic", topic_}, {"policy_id", s.last_policy_id}});

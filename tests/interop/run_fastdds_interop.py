@@ -27,7 +27,10 @@ IGNORED = {"received_ns"}  # reception time: each subscriber's own
 
 
 def in_private_netns():
-    return sorted(os.listdir("/sys/class/net")) == ["lo"]
+    """Only lo in this network namespace (/proc/net is per namespace; /sys may be the host's)."""
+    with open("/proc/net/dev") as f:
+        names = [line.split(":")[0].strip() for line in f.readlines()[2:]]
+    return names == ["lo"]
 
 
 def reexec_in_netns():
@@ -60,7 +63,7 @@ def write_config(args, work):
         doc = json.load(f)
     doc["plugin_dir"] = args.plugin_dir
     doc["status_period_s"] = 0.5
-    doc["dds"]["domain_id"] = 100 + os.getpid() % 100
+    doc["dds"]["domain_id"] = 200 + os.getpid() % 31  # 200..230: not the other DDS tests' 100..199
     doc["dds"]["partition"] = "interop-%d" % os.getpid()
     path = os.path.join(work, "torsiond.json")
     with open(path, "w") as f:
@@ -157,7 +160,12 @@ def wait_for(pred, timeout_s, what):
 
 
 def shutdown_report(events, stop_ns):
-    after = [e for e in events if "event" in e and e["received_ns"] >= stop_ns]
+    # torsiond's participant: the one that owns the matched writers (torsion-sub's own two
+    # participants, and any other in the domain, leave at other times).
+    owners = {e["guid_prefix"] for e in events if e.get("event") == "writer_matched"}
+    if len(owners) != 1:
+        fail("the writers belong to %d participants, expected torsiond's only: %s" % (len(owners), owners))
+    after = [e for e in events if "event" in e and e["received_ns"] >= stop_ns and e["guid_prefix"] in owners]
     unmatched = [e for e in after if e["event"] == "writer_unmatched"]
     topics = sorted({e["topic"] for e in unmatched})
     if topics != ["indicators", "status"]:
