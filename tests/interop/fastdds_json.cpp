@@ -25,6 +25,15 @@ const char* diagnosis_name(t::DiagnosisState s) {
   return "invalid";
 }
 
+const char* level_name(t::AlarmLevel l) {
+  switch (l) {
+    case t::LEVEL_CLEARED: return "cleared";
+    case t::LEVEL_ALERT: return "alert";
+    case t::LEVEL_DANGER: return "danger";
+  }
+  return "invalid";
+}
+
 const char* family_name(t::FaultFamily f) {
   switch (f) {
     case t::FAMILY_INNER_RACE: return "inner_race";
@@ -144,7 +153,10 @@ json channel_json(const t::ChannelStatus& x) {
           {"latency_max_ms", number(x.latency_max_ms())},
           {"latency_mean_ms", number(x.latency_mean_ms())},
           {"drops", drops_json(x.drops())},
-          {"baseline", {{"state", x.baseline().to_string()}, {"note", x.baseline_note().to_string()}}}};
+          {"baseline", {{"state", x.baseline().to_string()}, {"note", x.baseline_note().to_string()}}},
+          {"level", level_name(x.level())},
+          {"operating_state", {{"in_band", x.in_band()}, {"speed_band", x.speed_band().to_string()},
+                               {"out_of_band_windows", x.out_of_band_windows()}}}};
 }
 
 }  // namespace
@@ -178,6 +190,9 @@ json to_json(const t::FaultIndicators& s) {
                          {"scores_db", {{"inner_race", number(scores[0])}, {"outer_race", number(scores[1])},
                                         {"ball", number(scores[2])}}}}},
           {"health", diagnosis_name(s.health())},
+          {"level", level_name(s.level())},
+          {"operating_state", {{"in_band", s.in_band()}, {"speed_band", s.speed_band().to_string()},
+                               {"out_of_band_windows", s.out_of_band_windows()}}},
           {"quality", {{"flags", quality_flag_names(s.quality_flags())}, {"gap_samples", s.gap_samples()}}}};
 }
 
