@@ -52,11 +52,13 @@ struct RingStats {
   // At rest: pushed == popped + dropped_oldest + size.
 };
 
-template <class T>
-class SpscRing {
+// Atomic is std::atomic; tests/io/test_spsc_ring_model.cpp substitutes a weak-memory model of it
+// to check every interleaving of a small producer/consumer pair.
+template <class T, template <class> class Atomic = std::atomic>
+class BasicSpscRing {
  public:
   // Throws std::invalid_argument unless capacity is a power of two >= 2.
-  SpscRing(std::size_t capacity, OverrunPolicy policy) : policy_(policy) {
+  BasicSpscRing(std::size_t capacity, OverrunPolicy policy) : policy_(policy) {
     if (!is_power_of_two(capacity) || capacity < 2)
       throw std::invalid_argument("SpscRing: capacity must be a power of two >= 2, got " +
                                   std::to_string(capacity));
@@ -64,10 +66,10 @@ class SpscRing {
     mask_ = capacity - 1;
     slots_ = static_cast<T*>(::operator new(sizeof(T) * capacity, std::align_val_t{alignof(T)}));
   }
-  explicit SpscRing(const RingConfig& cfg) : SpscRing(cfg.capacity, cfg.overrun) {}
-  SpscRing(const SpscRing&) = delete;
-  SpscRing& operator=(const SpscRing&) = delete;
-  ~SpscRing() {
+  explicit BasicSpscRing(const RingConfig& cfg) : BasicSpscRing(cfg.capacity, cfg.overrun) {}
+  BasicSpscRing(const BasicSpscRing&) = delete;
+  BasicSpscRing& operator=(const BasicSpscRing&) = delete;
+  ~BasicSpscRing() {
     const std::uint64_t w = write_.load(std::memory_order_acquire);
     for (std::uint64_t i = read_.load(std::memory_order_acquire) & ~kClaim; i != w; ++i) slots_[i & mask_].~T();
     ::operator delete(slots_, std::align_val_t{alignof(T)});
@@ -81,11 +83,12 @@ class SpscRing {
     if (w - cached_read_ >= capacity_) {
       cached_read_ = read_.load(std::memory_order_acquire) & ~kClaim;
       if (w - cached_read_ >= capacity_) {
-        if (policy_ == OverrunPolicy::drop_newest || !evict_oldest(w)) {
+        const Room room = policy_ == OverrunPolicy::drop_newest ? Room::none : evict_oldest(w);
+        if (room == Room::none) {
           bump(dropped_newest_);
           return PushResult::dropped;
         }
-        result = PushResult::stored_evicted_oldest;
+        if (room == Room::evicted) result = PushResult::stored_evicted_oldest;
       }
     }
     ::new (static_cast<void*>(slots_ + (w & mask_))) T(std::forward<Args>(args)...);
@@ -111,15 +114,19 @@ class SpscRing {
   template <class F>
   std::size_t consume_n(std::size_t max, F&& f) noexcept {
     if (max == 0) return 0;
-    std::uint64_t r = read_.load(std::memory_order_relaxed);
+    // Acquire (here and on a failed claim): r may come from the producer's eviction, r → r+1,
+    // which it made after publishing write_ ≥ r + capacity − 1. Reading that eviction with acquire
+    // makes the write_ load below see at least that much; a relaxed read (what ARM may reorder)
+    // could pair a new r with an older write_ and compute n = write_ − r < 0.
+    std::uint64_t r = read_.load(std::memory_order_acquire);
     for (;;) {
       if (r >= cached_write_) {  // >=: evictions may have moved r past a stale cached_write_
         cached_write_ = write_.load(std::memory_order_acquire);
-        if (r == cached_write_) return 0;
+        if (r >= cached_write_) return 0;  // never trust r ≤ write_ without the ordering above
       }
       if (policy_ == OverrunPolicy::drop_newest) break;
       // Claim [r, ...): the producer cannot evict while the claim bit is set.
-      if (read_.compare_exchange_weak(r, r | kClaim, std::memory_order_acquire, std::memory_order_relaxed)) break;
+      if (read_.compare_exchange_weak(r, r | kClaim, std::memory_order_acquire, std::memory_order_acquire)) break;
       // r now holds the producer's eviction result; retry against it.
     }
     const std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(cached_write_ - r, max));
@@ -152,25 +159,33 @@ class SpscRing {
   static constexpr std::size_t kCacheLine = 64;
 
   // Single-writer counter: a plain load + store is enough and avoids a locked RMW.
-  static void bump(std::atomic<std::uint64_t>& c) noexcept {
+  static void bump(Atomic<std::uint64_t>& c) noexcept {
     c.store(c.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
   }
 
+  // What evict_oldest found: the slot for write index w is free because the oldest element was
+  // evicted, or because the consumer popped meanwhile (nothing lost), or it is not free (the
+  // consumer holds a claim on it).
+  enum class Room : std::uint8_t { evicted, popped_meanwhile, none };
+
   // Ring is full at write index w: try to take the oldest slot (index w − capacity) from the
-  // consumer. Returns true when the slot is free for writing (evicted, or the consumer freed it).
-  bool evict_oldest(std::uint64_t w) noexcept {
+  // consumer.
+  Room evict_oldest(std::uint64_t w) noexcept {
     std::uint64_t r = read_.load(std::memory_order_acquire);
-    if (r & kClaim) return false;  // consumer is popping the slot we need: do not wait
-    if (w - r < capacity_) { cached_read_ = r; return true; }
+    if (r & kClaim) return Room::none;  // consumer is popping the slot we need: do not wait
+    if (w - r < capacity_) {
+      cached_read_ = r;
+      return Room::popped_meanwhile;
+    }
     if (!read_.compare_exchange_strong(r, r + 1, std::memory_order_acq_rel, std::memory_order_acquire)) {
-      if (r & kClaim) return false;
-      cached_read_ = r;  // the consumer popped meanwhile: there is room now
-      return w - r < capacity_;
+      if (r & kClaim) return Room::none;
+      cached_read_ = r;
+      return w - r < capacity_ ? Room::popped_meanwhile : Room::none;
     }
     slots_[r & mask_].~T();
     cached_read_ = r + 1;
     bump(dropped_oldest_);
-    return true;
+    return Room::evicted;
   }
 
   // Read-mostly configuration.
@@ -179,15 +194,18 @@ class SpscRing {
   std::uint64_t mask_ = 0;
   OverrunPolicy policy_;
   // Producer line.
-  alignas(kCacheLine) std::atomic<std::uint64_t> write_{0};
+  alignas(kCacheLine) Atomic<std::uint64_t> write_{0};
   std::uint64_t cached_read_ = 0;
-  std::atomic<std::uint64_t> pushed_{0};
-  std::atomic<std::uint64_t> dropped_newest_{0};
-  std::atomic<std::uint64_t> dropped_oldest_{0};
+  Atomic<std::uint64_t> pushed_{0};
+  Atomic<std::uint64_t> dropped_newest_{0};
+  Atomic<std::uint64_t> dropped_oldest_{0};
   // Consumer line.
-  alignas(kCacheLine) std::atomic<std::uint64_t> read_{0};
+  alignas(kCacheLine) Atomic<std::uint64_t> read_{0};
   std::uint64_t cached_write_ = 0;
-  std::atomic<std::uint64_t> popped_{0};
+  Atomic<std::uint64_t> popped_{0};
 };
+
+template <class T>
+using SpscRing = BasicSpscRing<T>;
 
 }  // namespace torsion::io

@@ -18,3 +18,6 @@ if(CMAKE_CXX_COMPILER_ID MATCHES Clang)
     target_link_options(${f} PRIVATE -fsanitize=fuzzer,address,undefined)
   endforeach()
 endif()
+# Every interleaving of a small producer/consumer pair on a weak memory model (issue 13).
+torsion_add_gtest(test_io_ring_model SOURCES test_spsc_ring_model.cpp weak_memory_model.cpp
+  LIBS torsion::io Threads::Threads TIMEOUT 300)

@@ -21,6 +21,7 @@ namespace {
 struct Outcome {
   std::uint64_t received = 0;
   std::uint64_t order_errors = 0;
+  std::uint64_t evicted_reports = 0;  // pushes that returned stored_evicted_oldest
   RingStats stats;
 };
 
@@ -55,7 +56,7 @@ Outcome stress(std::size_t capacity, OverrunPolicy policy, std::uint64_t n, bool
       // Back-pressure variant: retry until stored, so nothing should be lost.
       while (ring.emplace(make(i)) == PushResult::dropped) std::this_thread::yield();
     } else {
-      (void)ring.emplace(make(i));
+      if (ring.emplace(make(i)) == PushResult::stored_evicted_oldest) ++o.evicted_reports;
     }
   }
   done.store(true, std::memory_order_release);
@@ -103,6 +104,7 @@ TEST(RingStress, DropOldestAccountsForEveryLoss) {
   EXPECT_EQ(o.stats.pushed + o.stats.dropped_newest, n);
   EXPECT_EQ(o.stats.pushed, o.stats.popped + o.stats.dropped_oldest);
   EXPECT_GT(o.stats.dropped_oldest, 0u);  // the slow consumer really was overrun
+  EXPECT_EQ(o.evicted_reports, o.stats.dropped_oldest);  // issue 13: no eviction reported that did not happen
 }
 
 TEST(RingStress, LifetimesSurviveConcurrentEviction) {
@@ -115,6 +117,7 @@ TEST(RingStress, LifetimesSurviveConcurrentEviction) {
     EXPECT_EQ(o.order_errors, 0u);
     EXPECT_EQ(o.stats.pushed + o.stats.dropped_newest, n);
     EXPECT_EQ(o.stats.pushed, o.stats.popped + o.stats.dropped_oldest);
+    EXPECT_EQ(o.evicted_reports, o.stats.dropped_oldest);
   }
   EXPECT_EQ(Tracked::alive(), 0);
   EXPECT_EQ(Tracked::bad_destroy.load(), 0);
