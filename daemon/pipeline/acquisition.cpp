@@ -18,7 +18,7 @@ struct Acquisition::Shared {
   SourceSpec spec;
   Timing timing;
   std::shared_ptr<SourceInstance> inst;
-  std::vector<ChannelLink*> routes;
+  std::vector<std::shared_ptr<ChannelLink>> routes;  // owned with the Pipeline (see the constructor)
   std::vector<torsion_clock> clocks;
 
   std::atomic<bool> stop{false};
@@ -83,7 +83,7 @@ void route(Acquisition::Shared& s, std::size_t n) noexcept {
   const std::int64_t now_rt = realtime_ns();
   for (std::size_t i = 0; i < n; ++i) {
     const torsion_sample& x = s.buf[i];
-    ChannelLink* link = x.channel < s.routes.size() ? s.routes[x.channel] : nullptr;
+    ChannelLink* link = x.channel < s.routes.size() ? s.routes[x.channel].get() : nullptr;
     if (link == nullptr) {
       Acquisition::Shared::bump(s.unrouted);
       continue;
@@ -227,7 +227,7 @@ void run_acquisition(const std::shared_ptr<Acquisition::Shared>& sp) noexcept {
         const std::uint64_t total = s.samples.load(std::memory_order_relaxed);
         s.rate_hz.store(static_cast<double>(total - rate_n0) * 1e9 / dt, std::memory_order_relaxed);
         for (std::size_t c = 0; c < s.routes.size(); ++c) {
-          ChannelLink* l = s.routes[c];
+          ChannelLink* l = s.routes[c].get();
           if (l == nullptr) continue;
           const std::uint64_t in = l->samples_in.load(std::memory_order_relaxed);
           l->input_rate_hz.store(static_cast<double>(in - s.rate_mark[c]) * 1e9 / dt, std::memory_order_relaxed);
@@ -291,7 +291,7 @@ void run_acquisition(const std::shared_ptr<Acquisition::Shared>& sp) noexcept {
 }  // namespace
 
 Acquisition::Acquisition(const SourceSpec& spec, std::shared_ptr<SourceInstance> instance, std::string load_error,
-                         std::vector<ChannelLink*> routes, const Timing& timing)
+                         std::vector<std::shared_ptr<ChannelLink>> routes, const Timing& timing)
     : shared_(std::make_shared<Shared>()), heartbeat_(shared_->heartbeat) {
   Shared& s = *shared_;
   s.spec = spec;
@@ -313,7 +313,7 @@ Acquisition::Acquisition(const SourceSpec& spec, std::shared_ptr<SourceInstance>
   if (s.inst == nullptr) {
     s.set_state(RunState::failed);
     s.done.store(true);
-    for (ChannelLink* l : s.routes)
+    for (const auto& l : s.routes)
       if (l != nullptr) l->source_failed.store(true);
   }
 }
@@ -378,7 +378,7 @@ SourceStatus Acquisition::status() const {
   out.restarts = s.restarts.load(std::memory_order_relaxed);
   out.stalls = s.stalls.load(std::memory_order_relaxed);
   out.errors = s.errors.load(std::memory_order_relaxed);
-  for (const ChannelLink* l : s.routes)
+  for (const auto& l : s.routes)
     if (l != nullptr)
       out.gaps += l->sequence_gaps.load(std::memory_order_relaxed) + l->flagged_gaps.load(std::memory_order_relaxed);
   const std::int64_t since = s.delivering_since_ns.load(std::memory_order_relaxed);

@@ -30,9 +30,11 @@ namespace torsion::daemon::pipeline {
 class Acquisition {
  public:
   // `instance` may be null: the source failed to load; `load_error` says why (state failed).
-  // routes[i] is the link of plugin channel i, or null when no configured channel reads it.
+  // routes[i] is the link of plugin channel i, or null when no configured channel reads it. The
+  // thread holds them shared: abandoned in a plugin call, it may still write to them when the call
+  // returns, after the Pipeline is gone.
   Acquisition(const SourceSpec& spec, std::shared_ptr<SourceInstance> instance, std::string load_error,
-              std::vector<ChannelLink*> routes, const Timing& timing);
+              std::vector<std::shared_ptr<ChannelLink>> routes, const Timing& timing);
   ~Acquisition();
   Acquisition(const Acquisition&) = delete;
   Acquisition& operator=(const Acquisition&) = delete;

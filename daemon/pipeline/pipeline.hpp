@@ -63,7 +63,8 @@ class Pipeline {
  private:
   PipelineConfig cfg_;
   std::unique_ptr<ResultRing> results_;
-  std::vector<std::unique_ptr<ChannelLink>> links_;
+  // Shared with the acquisition threads: one abandoned in a plugin call keeps its links alive.
+  std::vector<std::shared_ptr<ChannelLink>> links_;
   std::vector<std::unique_ptr<Acquisition>> sources_;
   std::vector<std::unique_ptr<ChannelAnalysis>> channels_;
   std::int64_t started_steady_ns_ = 0;

@@ -29,6 +29,14 @@ torsion_add_gtest(test_pipeline
 target_compile_definitions(test_pipeline PRIVATE TORSION_TEST_PLUGIN_DIR="${TORSION_TEST_PLUGIN_DIR}")
 add_dependencies(test_pipeline ${_test_plugins})
 
+# Its own binary: it replaces operator new/delete with a quarantine (issue 13).
+torsion_add_gtest(test_pipeline_abandon
+  SOURCES test_pipeline_abandon.cpp
+  LIBS torsiond_pipeline
+  LABELS plugins)
+target_compile_definitions(test_pipeline_abandon PRIVATE TORSION_TEST_PLUGIN_DIR="${TORSION_TEST_PLUGIN_DIR}")
+add_dependencies(test_pipeline_abandon ${_test_plugins})
+
 set(_shipped_plugins)
 foreach(p simulator counter_card replay)
   if(TARGET torsion-source-${p})

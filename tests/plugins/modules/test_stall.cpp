@@ -1,5 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // A source that starts fine and then never delivers: read() honours its timeout and returns TIMEOUT.
+// With stats_block_ms, its first stats() call does not return for that long (a plugin wedged in a
+// call, for the host to abandon).
+#include <atomic>
 #include <thread>
 
 #include "source/plugin.hpp"
@@ -8,6 +11,7 @@ namespace {
 class TestStall final : public torsion::source::Source {
  public:
   TestStall(torsion::config::ObjectReader& r, const torsion::source::HostContext& /*host*/) {
+    r.optional("stats_block_ms", stats_block_ms_, torsion::config::Range::non_negative());
     r.finish();
     torsion::source::ChannelInfo c;
     c.name = "silent";
@@ -24,9 +28,14 @@ class TestStall final : public torsion::source::Source {
     return torsion::source::ReadStatus::timeout;
   }
   void stop() override {}
-  void fill_stats(torsion_source_stats&) const noexcept override {}
+  void fill_stats(torsion_source_stats&) const noexcept override {
+    if (stats_block_ms_ > 0 && !blocked_.exchange(true))
+      std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(stats_block_ms_));
+  }
 
  private:
+  double stats_block_ms_ = 0;
+  mutable std::atomic<bool> blocked_{false};
   std::vector<torsion::source::ChannelInfo> channels_;
 };
 }  // namespace
