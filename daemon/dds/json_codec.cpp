@@ -73,7 +73,7 @@ std::string_view severity_name(torsion_topics_AlarmSeverity severity) noexcept {
 }
 
 json quality_flag_names(std::uint32_t flags) {
-  static constexpr std::array<std::pair<std::uint32_t, const char*>, 21> kNames{{
+  static constexpr std::array<std::pair<std::uint32_t, const char*>, 22> kNames{{
       {torsion_topics_QUALITY_GAP, "gap"},
       {torsion_topics_QUALITY_ENCODER_ERRORS, "encoder_errors"},
       {torsion_topics_QUALITY_CLIPPED, "clipped"},
@@ -92,6 +92,7 @@ json quality_flag_names(std::uint32_t flags) {
       {torsion_topics_QUALITY_DROPOUT, "dropout"},
       {torsion_topics_QUALITY_DENORMAL, "denormal"},
       {torsion_topics_QUALITY_TRUNCATED, "truncated"},
+      {torsion_topics_QUALITY_ENVELOPE_FAILED, "envelope_failed"},
       {torsion_topics_QUALITY_WINDOW_GAP, "window_gap"},
       {torsion_topics_QUALITY_WINDOW_BAD_SAMPLE, "window_bad_sample"},
       {torsion_topics_QUALITY_WINDOW_DISORDER, "window_disorder"},

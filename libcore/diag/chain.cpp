@@ -472,14 +472,17 @@ const WindowResult& Chain::Impl::analyze(std::span<const float> x, const WindowC
   r.times.band_s = seconds(t3, t4);
 
   bin_hz = r.sample_rate_hz / static_cast<double>(fft_size);
-  if (envelope.squared_envelope_spectrum(xd, ses, band) != dsp::Status::kOk) {
+  // No envelope spectrum, no fault lines to read: the diagnosis stays unknown rather than an
+  // empty spectrum reading as healthy.
+  const bool have_envelope = envelope.squared_envelope_spectrum(xd, ses, band) == dsp::Status::kOk;
+  if (!have_envelope) {
     std::fill(ses.begin(), ses.end(), 0.0f);
-    r.flags |= quality::kMedFailed;
+    r.flags |= quality::kEnvelopeFailed;
   }
   const auto t5 = Clock::now();
   r.times.envelope_s = seconds(t4, t5);
 
-  diagnose_families(band, r);
+  if (have_envelope) diagnose_families(band, r);
   const auto t6 = Clock::now();
   r.times.families_s = seconds(t5, t6);
 

@@ -23,6 +23,7 @@ const char* quality::flag_name(std::uint32_t bit) noexcept {
     case kDropout: return "dropout";
     case kDenormal: return "denormal";
     case kTruncated: return "truncated";
+    case kEnvelopeFailed: return "envelope_failed";
     default: return "";
   }
 }

@@ -38,6 +38,7 @@ inline constexpr std::uint32_t kOutliers = 1u << 14;          // isolated spikes
 inline constexpr std::uint32_t kDropout = 1u << 15;           // a short run of stuck samples found and repaired
 inline constexpr std::uint32_t kDenormal = 1u << 24;          // subnormal samples (flushed to zero): check the scaling
 inline constexpr std::uint32_t kTruncated = 1u << 25;         // upstream: the file ended before its header said
+inline constexpr std::uint32_t kEnvelopeFailed = 1u << 26;    // no envelope spectrum (e.g. constant MED output): diagnosis unknown
 inline constexpr std::uint32_t kUpstreamMask = kGap | kEncoderErrors | kTruncated;
 inline constexpr std::uint32_t kFatalFlags = kNonFinite | kConstant | kTooShort | kTooLong | kBadRate | kNoSpeed;
 // Flags that leave a diagnosis standing but halve its confidence: what was analysed is not all

@@ -70,6 +70,8 @@ TEST(DdsMapping, QualityFlagsKeepChainBitsAndShiftWindowBits) {
   EXPECT_EQ(torsion_topics_QUALITY_DROPOUT, diag::quality::kDropout);
   EXPECT_EQ(torsion_topics_QUALITY_DENORMAL, diag::quality::kDenormal);
   EXPECT_EQ(torsion_topics_QUALITY_TRUNCATED, diag::quality::kTruncated);
+  EXPECT_EQ(torsion_topics_QUALITY_ENVELOPE_FAILED, diag::quality::kEnvelopeFailed);
+  EXPECT_EQ(dds::quality_flag_names(diag::quality::kEnvelopeFailed), nlohmann::json({"envelope_failed"}));
   EXPECT_EQ(torsion_topics_QUALITY_FATAL, diag::quality::kFatalFlags);
   EXPECT_EQ(dds::quality_flag_names(flags), nlohmann::json({"gap", "speed_mismatch", "window_gap"}));
   EXPECT_EQ(dds::quality_flag_names(1u << 30), nlohmann::json({"bit_30"}));

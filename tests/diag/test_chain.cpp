@@ -298,6 +298,21 @@ TEST(ChainBadInput, MedLockedOnOneEventIsSetAside) {
   EXPECT_EQ(r.diagnosis.state, DiagnosisState::healthy);
 }
 
+// Issue 13: an envelope stage that failed was flagged med_failed (and its empty spectrum read
+// as healthy). It has a flag of its own, and torsion-analyze treats it as unanalysable. No input
+// has been found that reaches that stage with a constant or non-finite signal (the stages before
+// it catch those), so this checks the flag itself.
+TEST(ChainBadInput, Issue13EnvelopeFailureHasItsOwnFlag) {
+  EXPECT_NE(quality::kEnvelopeFailed, quality::kMedFailed);
+  EXPECT_STREQ(quality::flag_name(quality::kEnvelopeFailed), "envelope_failed");
+  for (std::uint32_t bit = 1; bit != 0; bit <<= 1) {
+    if (bit != quality::kEnvelopeFailed) {
+      EXPECT_STRNE(quality::flag_name(bit), "envelope_failed");
+    }
+  }
+  EXPECT_EQ(quality::kEnvelopeFailed & (quality::kUpstreamMask | quality::kFatalFlags), 0u);
+}
+
 TEST(ChainBadInput, SpeedFarFromNominalIsFlagged) {
   const MachineConfig m = cwru_drive_end();
   Chain chain(ChainParams{}, m, 65536, 12000.0);

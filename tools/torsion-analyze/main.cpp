@@ -280,10 +280,13 @@ diag::WindowContext context_of(const Loaded& l, const diag::MachineConfig& machi
   return ctx;
 }
 
+// Flags after which a window has no diagnosis: the chain's fatal ones, and a failed envelope stage.
+constexpr std::uint32_t kUnanalysable = diag::quality::kFatalFlags | diag::quality::kEnvelopeFailed;
+
 std::string fatal_reasons(std::uint32_t flags) {
   std::string why;
   for (std::uint32_t bit = 1; bit != 0; bit <<= 1)
-    if ((flags & bit) && (bit & diag::quality::kFatalFlags))
+    if ((flags & bit) && (bit & kUnanalysable))
       why += std::string(why.empty() ? "" : ", ") + diag::quality::flag_name(bit);
   return why;
 }
@@ -300,7 +303,7 @@ analyze::Baseline baseline_scores(const Options& o, const diag::ChainParams& par
   const Loaded l = load_window(o.baseline, bo, sidecar_rate, n);
   diag::Chain chain(params, machine, std::max<std::size_t>(l.x.size(), 1024), l.rate);
   const diag::WindowResult& r = chain.analyze(l.x, context_of(l, machine));
-  if (r.flags & diag::quality::kFatalFlags)
+  if (r.flags & kUnanalysable)
     throw UsageError(o.baseline + ": the baseline signal cannot be analysed (" + fatal_reasons(r.flags) + ")");
   analyze::Baseline b;
   b.source = o.baseline;
@@ -391,7 +394,7 @@ int run(int argc, char** argv) {
   if (src.have_meta) out["sidecar"] = o.meta_path;
   if (src.have_meta && !src.meta.quantity.empty()) out["quantity"] = src.meta.quantity;
   out["machine"] = analyze::machine_json(machine);
-  if ((r.flags & diag::quality::kFatalFlags) != 0) return report_unanalysable(o, l, chain, r, out);
+  if ((r.flags & kUnanalysable) != 0) return report_unanalysable(o, l, chain, r, out);
   if (!o.save_baseline.empty()) {
     analyze::Baseline b{o.signal_path, r.diagnosis.scores_db, l.x.size()};
     analyze::save_baseline(o.save_baseline, b, analyze::machine_json(machine), analyze::params_json(params));
