@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "config/json_reader.hpp"
 
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -124,15 +125,30 @@ json parse_document(std::string_view text, Problems& problems) {
   }
 }
 
+// Largest file load_document reads; torsion documents are kilobytes, so this only stops runaways.
+constexpr std::size_t kMaxDocumentBytes = std::size_t{64} << 20;
+
 json load_document(const std::string& path, Problems& problems) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     problems.add("", "cannot open file '" + path + "'");
     return nullptr;
   }
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  return parse_document(buf.str(), problems);
+  // Read at most one byte past the cap, so that /dev/zero or a runaway file is refused quickly.
+  std::string text;
+  std::array<char, 65536> chunk{};
+  while (text.size() <= kMaxDocumentBytes && in.read(chunk.data(), chunk.size()).gcount() > 0)
+    text.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
+  if (in.bad()) {
+    problems.add("", "cannot read file '" + path + "'");
+    return nullptr;
+  }
+  if (text.size() > kMaxDocumentBytes) {
+    problems.add("", "file '" + path + "' is larger than " + std::to_string(kMaxDocumentBytes >> 20) +
+                         " MiB; no torsion JSON document is that big");
+    return nullptr;
+  }
+  return parse_document(text, problems);
 }
 
 ObjectReader::ObjectReader(const json& value, std::string pointer, Problems& problems)

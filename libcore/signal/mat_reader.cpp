@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,14 @@ struct VarInfo {
   std::size_t elements = 0;
 };
 
+// Product of the dimensions, or nullopt when it does not fit in size_t (a damaged header).
+std::optional<std::size_t> element_count(const matvar_t* v) {
+  std::size_t n = 1;
+  for (int d = 0; d < v->rank; ++d)
+    if (__builtin_mul_overflow(n, v->dims[d], &n)) return std::nullopt;
+  return n;
+}
+
 std::vector<VarInfo> list_variables(mat_t* mat) {
   std::vector<VarInfo> out;
   Mat_Rewind(mat);
@@ -41,8 +50,9 @@ std::vector<VarInfo> list_variables(mat_t* mat) {
     VarInfo i;
     i.name = v->name ? v->name : "";
     i.cls = v->class_type;
-    i.elements = 1;
-    for (int d = 0; d < v->rank; ++d) i.elements *= v->dims[d];
+    // Overflowing dimensions count as "many", so the variable stays a candidate and its read
+    // reports the damage instead of another variable being chosen silently.
+    i.elements = element_count(v.get()).value_or(SIZE_MAX);
     out.push_back(std::move(i));
   }
   return out;
@@ -79,10 +89,22 @@ double element(const matvar_t* v, std::size_t i) {
   }
 }
 
-std::size_t count(const matvar_t* v) {
-  std::size_t n = 1;
-  for (int d = 0; d < v->rank; ++d) n *= v->dims[d];
+// Elements the data buffer really holds for the dimensions, checked: matio reads the buffer by
+// the header's dimensions, and a damaged file can declare more than its data element carries.
+std::optional<std::size_t> checked_count(const matvar_t* v) {
+  const std::optional<std::size_t> n = element_count(v);
+  std::size_t bytes = 0;
+  if (!n || __builtin_mul_overflow(*n, Mat_SizeOfClass(v->class_type), &bytes) || v->nbytes < bytes)
+    return std::nullopt;
   return n;
+}
+
+std::size_t count(const matvar_t* v) { return checked_count(v).value_or(0); }
+
+std::string dims_text(const matvar_t* v) {
+  std::string s;
+  for (int d = 0; d < v->rank; ++d) s += (d > 0 ? " x " : "") + std::to_string(v->dims[d]);
+  return s;
 }
 
 // Column `channel` of a numeric matrix (column-major), or the whole vector.
@@ -90,7 +112,11 @@ std::vector<float> numeric_vector(const std::string& path, const std::string& na
                                   std::size_t channel) {
   if (!is_numeric(v->class_type) || v->isComplex || v->data == nullptr)
     throw SignalError(path, "variable '" + name + "' is not a real numeric array");
-  const std::size_t n = count(v);
+  const std::optional<std::size_t> checked = checked_count(v);
+  if (!checked)
+    throw SignalError(path, "variable '" + name + "' is damaged: its dimensions (" + dims_text(v) + ") need more data than its " +
+                                std::to_string(v->nbytes) + " bytes");
+  const std::size_t n = *checked;
   if (n == 0) throw SignalError(path, "variable '" + name + "' is empty");
   std::size_t rows = v->rank >= 1 ? v->dims[0] : n;
   std::size_t cols = n / std::max<std::size_t>(rows, 1);
@@ -262,10 +288,10 @@ static Signal read_chosen(const std::string& path, const ReadOptions& o, mat_t* 
     // matio dereferences a struct's field table without checking it: a damaged file can leave
     // it missing or shorter than fields x elements, so check before asking for a field.
     const std::size_t fields = Mat_VarGetNumberOfFields(v.get());
-    std::size_t elements = 1;
-    for (int d = 0; d < v->rank; ++d) elements *= v->dims[d];
+    const std::size_t elements = element_count(v.get()).value_or(0);
+    std::size_t table_bytes = 0;
     if (fields == 0 || elements == 0 || v->data == nullptr ||
-        v->nbytes < fields * elements * sizeof(matvar_t*))
+        __builtin_mul_overflow(fields * sizeof(matvar_t*), elements, &table_bytes) || v->nbytes < table_bytes)
       throw SignalError(path, "struct '" + name + "' is damaged (no readable fields)");
     matvar_t* f = struct_field(v.get(), field);
     if (f == nullptr) throw SignalError(path, "struct '" + name + "' has no field '" + field + "'");

@@ -1,6 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "config/json_reader.hpp"
 
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
 #include <gtest/gtest.h>
 
 using torsion::config::ObjectReader;
@@ -122,4 +128,21 @@ TEST(JsonReader, LongValuesAreCutOnACharacterBoundary) {
   const std::string d = torsion::config::describe_value(j);
   EXPECT_NO_THROW(static_cast<void>(nlohmann::json(d).dump()));
   EXPECT_NE(d.find("..."), std::string::npos);
+}
+
+// Issue 13: load_document read a file of any size (and /dev/zero for ever).
+TEST(JsonReader, Issue13OversizedDocumentIsRefusedWithItsSize) {
+  const std::filesystem::path p =
+      std::filesystem::temp_directory_path() / ("torsion-json-big-" + std::to_string(::getpid()) + ".json");
+  { std::ofstream(p) << "{}"; }
+  std::filesystem::resize_file(p, (std::uintmax_t{64} << 20) + 1);  // sparse: no disk used
+  for (const std::string& path : {p.string(), std::string("/dev/zero")}) {
+    Problems problems;
+    const auto doc = torsion::config::load_document(path, problems);
+    EXPECT_TRUE(doc.is_null()) << path;
+    ASSERT_EQ(problems.size(), 1u) << path;
+    EXPECT_NE(problems.list()[0].message.find("larger than 64 MiB"), std::string::npos) << problems.list()[0].message;
+    EXPECT_NE(problems.list()[0].message.find(path), std::string::npos) << problems.list()[0].message;
+  }
+  std::filesystem::remove(p);
 }

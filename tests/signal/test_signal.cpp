@@ -5,8 +5,10 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <utility>
 #include <vector>
@@ -261,6 +263,48 @@ TEST_F(SignalFiles, TruncatedMat) {
       EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
     }
   }
+}
+
+// Issue 13, item 7: the MAT reader multiplied the dimensions without checking for overflow, so a
+// damaged header whose dimensions multiply to 2^64 counted as an empty variable and another was
+// chosen silently; reading it must say it is damaged.
+TEST_F(SignalFiles, Issue13MatDimensionsThatOverflowAreDamage) {
+  const fs::path p = path("dims.mat");
+  {
+    mat_t* mat = Mat_CreateVer(p.c_str(), nullptr, MAT_FT_MAT5);
+    ASSERT_NE(mat, nullptr);
+    mat_double(mat, "a", ramp(1000, 1.0));
+    const auto values = ramp(1000, 2.0);
+    size_t dims[3] = {10, 10, 10};
+    matvar_t* m = Mat_VarCreate("b", MAT_C_DOUBLE, MAT_T_DOUBLE, 3, dims, const_cast<double*>(values.data()), 0);
+    ASSERT_EQ(Mat_VarWrite(mat, m, MAT_COMPRESSION_NONE), 0);
+    Mat_VarFree(m);
+    Mat_Close(mat);
+  }
+  // b's dimensions subelement: miINT32 (5), 12 bytes, 10 10 10 (little-endian) -> 2^22 x 2^21 x 2^21.
+  std::string bytes;
+  {
+    std::ifstream in(p, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const std::string tag("\x05\0\0\0\x0c\0\0\0\x0a\0\0\0\x0a\0\0\0\x0a\0\0\0", 20);
+  const auto at = bytes.find(tag);
+  ASSERT_NE(at, std::string::npos);
+  const std::uint32_t big[3] = {1u << 22, 1u << 21, 1u << 21};
+  std::memcpy(bytes.data() + at + 8, big, sizeof big);
+  std::ofstream(p, std::ios::binary) << bytes;
+
+  try {
+    const Signal s = read_signal(p.string());
+    ADD_FAILURE() << "read variable '" << s.variable << "' and ignored the damaged one";
+  } catch (const SignalError& e) {
+    EXPECT_NE(std::string(e.what()).find("variables: a, b"), std::string::npos) << e.what();
+  }
+  ReadOptions o;
+  o.variable = "b";
+  EXPECT_THROW(read_signal(p.string(), o), SignalError);
+  o.variable = "a";
+  EXPECT_EQ(read_signal(p.string(), o).samples.size(), 1000u);
 }
 
 TEST_F(SignalFiles, MissingAndUnreadableFiles) {
