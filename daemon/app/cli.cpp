@@ -5,6 +5,7 @@
 
 #include "daemon/app/exit_codes.hpp"
 #include "daemon/app/plugin_check.hpp"
+#include "daemon/dds/profile_check.hpp"
 
 #ifndef TORSIOND_VERSION
 #define TORSIOND_VERSION "unknown"
@@ -73,6 +74,15 @@ int run_check_config(const std::string& path, bool skip_plugins, std::ostream& o
   if (problems.empty()) {
     const DaemonConfig cfg = parse_daemon_config(document, problems);
     if (!skip_plugins) check_plugins(cfg, problems);
+    // Cyclone's own verdict on a rig profile (unknown elements, bad values), as start-up would see it.
+    if (problems.empty() && cfg.dds.network != "loopback") {
+      try {
+        for (const auto& p : dds::probe_domain_config(cfg.dds.domain_id, dds::domain_config_string(cfg.dds)))
+          problems.add("/dds/network", "profile '" + cfg.dds.network + "': " + p);
+      } catch (const std::exception& e) {
+        problems.add("/dds/network", e.what());
+      }
+    }
   }
   if (problems.empty()) {
     out << path << ": valid\n";

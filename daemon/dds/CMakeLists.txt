@@ -38,7 +38,14 @@ add_dependencies(torsiond_dds_topics torsion_topics_idl_check)
 # The publisher maps the pipeline's records (daemon/pipeline headers, diag::WindowResult); it
 # needs their headers only, never their libraries (start(Pipeline&) is a template instantiated by
 # the daemon, which links the pipeline).
-add_library(torsiond_dds STATIC dds_config.cpp entity.cpp topics.cpp json_codec.cpp mapping.cpp publisher.cpp)
+add_library(torsiond_dds STATIC dds_config.cpp profile_check.cpp entity.cpp topics.cpp json_codec.cpp mapping.cpp
+  publisher.cpp)
+# Debian ships the DDS Security plugins in libddsc0debian/ beside libddsc, in its multiarch folder.
+get_target_property(_ddsc_lib CycloneDDS::ddsc LOCATION)
+get_filename_component(_ddsc_dir "${_ddsc_lib}" DIRECTORY)
+set(TORSION_DDS_SECURITY_PLUGIN_DIR "${_ddsc_dir}/libddsc0debian" CACHE PATH
+    "Default folder of libdds_security_{auth,ac,crypto}.so")
+target_compile_definitions(torsiond_dds PRIVATE TORSION_DDS_SECURITY_PLUGIN_DIR="${TORSION_DDS_SECURITY_PLUGIN_DIR}")
 add_library(torsiond::dds ALIAS torsiond_dds)
 target_include_directories(torsiond_dds PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(torsiond_dds

@@ -9,6 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "daemon/dds/profile_check.hpp"
+
 namespace torsion::daemon::dds {
 namespace {
 
@@ -23,7 +25,6 @@ bool is_directory_noexcept(const std::string& path) {
 }
 
 
-constexpr const char* kDefaultSecurityPluginDir = "/usr/lib/x86_64-linux-gnu/libddsc0debian";
 constexpr int kMaxDomainId = 230;  // DDSI port mapping: 7400 + 250 * domain must stay < 65536
 
 // XML text content escape; paths may contain '&' or '<'.
@@ -71,13 +72,22 @@ void parse_security(torsion::config::ObjectReader& r, SecurityConfig& out) {
   r.finish();
 }
 
+// docs/topics.md: a profile that would leave Cyclone on its defaults is refused (profile_check.hpp).
+void check_profile_file(torsion::config::ObjectReader& r, const std::string& path, std::uint32_t domain_id) {
+  try {
+    for (const auto& problem : check_profile_xml(read_profile_file(path), domain_id))
+      r.report("network", "profile '" + path + "' " + problem);
+  } catch (const std::runtime_error& e) {
+    r.report("network", e.what());
+  }
+}
+
 }  // namespace
 
+std::string default_security_plugin_dir() { return TORSION_DDS_SECURITY_PLUGIN_DIR; }
+
 void parse_dds_config(torsion::config::ObjectReader& r, DdsConfig& out) {
-  r.optional("domain_id", out.domain_id);
-  if (out.domain_id > kMaxDomainId) {
-    r.report("domain_id", "must be in [0, " + std::to_string(kMaxDomainId) + "]");
-  }
+  r.optional("domain_id", out.domain_id, torsion::config::Range::closed(0, kMaxDomainId));
   r.optional("partition", out.partition);
   if (out.partition.find_first_of("*?[]") != std::string::npos) {
     r.report("partition", "must be a plain name, not a wildcard pattern");
@@ -87,6 +97,8 @@ void parse_dds_config(torsion::config::ObjectReader& r, DdsConfig& out) {
     r.report("network", "must be \"loopback\" or the path of a Cyclone DDS XML profile");
   } else if (out.network != "loopback" && !is_regular_file_noexcept(out.network)) {
     r.report("network", "no such profile file '" + out.network + "'");
+  } else if (out.network != "loopback") {
+    check_profile_file(r, out.network, out.domain_id);
   }
   r.optional("node", out.node);
   if (out.node.size() > 63) r.report("node", "longer than 63 characters");
@@ -115,7 +127,7 @@ std::string loopback_profile_xml() {
 
 std::string security_xml(const SecurityConfig& s) {
   if (!s.enabled) return {};
-  const std::string dir = s.plugin_dir.empty() ? kDefaultSecurityPluginDir : s.plugin_dir;
+  const std::string dir = s.plugin_dir.empty() ? default_security_plugin_dir() : s.plugin_dir;
   auto library = [&](const char* name, const char* init, const char* fini) {
     return "<Library path=\"" + xml_escape(dir + "/libdds_security_" + name + ".so") +
            "\" initFunction=\"" + init + "\" finalizeFunction=\"" + fini + "\"/>";
@@ -145,15 +157,10 @@ std::string domain_config_string(const DdsConfig& config) {
   if (config.network == "loopback") {
     xml = loopback_profile_xml();
   } else {
-    std::ifstream in(config.network, std::ios::binary);
-    if (!in) throw std::runtime_error("dds: cannot read network profile '" + config.network + "'");
-    std::ostringstream text;
-    text << in.rdbuf();
-    xml = text.str();
-    // Cyclone's parser rejects a leading XML declaration inside a configuration string.
-    if (xml.rfind("<?xml", 0) == 0) {
-      const auto end = xml.find("?>");
-      xml = end == std::string::npos ? std::string() : xml.substr(end + 2);
+    try {
+      xml = read_profile_file(config.network);
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(std::string("dds: ") + e.what());
     }
   }
   return xml + security_xml(config.security);

@@ -24,7 +24,7 @@ struct SecurityConfig {
   std::string permissions_ca;        // PEM, CA that signed governance and permissions
   std::string governance;            // S/MIME signed governance document (.p7s)
   std::string permissions;           // S/MIME signed permissions document (.p7s)
-  // Folder holding libdds_security_{auth,ac,crypto}.so; "" = Debian's libddsc0debian folder.
+  // Folder holding libdds_security_{auth,ac,crypto}.so; "" = default_security_plugin_dir().
   std::string plugin_dir;
 };
 
@@ -38,6 +38,10 @@ struct DdsConfig {
   int alarm_depth = 16;              // keep-last depth per channel of torsion/alarms
   SecurityConfig security;
 };
+
+// Where Debian's libddsc0debian keeps the security plugins on this build's architecture: beside
+// libddsc, in its multiarch folder (found by CMake; TORSION_DDS_SECURITY_PLUGIN_DIR overrides).
+[[nodiscard]] std::string default_security_plugin_dir();
 
 // Reads the section (every key optional), reports problems through the reader, calls r.finish().
 void parse_dds_config(torsion::config::ObjectReader& r, DdsConfig& out);

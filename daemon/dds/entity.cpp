@@ -3,6 +3,8 @@
 
 #include <thread>
 
+#include "config/json_reader.hpp"
+
 namespace torsion::daemon::dds {
 namespace {
 
@@ -50,7 +52,12 @@ void Entity::reset() noexcept {
   handle_ = 0;
 }
 
-Domain::Domain(const DdsConfig& config) : Domain(config.domain_id, domain_config_string(config)) {}
+// A profile Cyclone refuses is a config error (exit 2, no restart loop), not a runtime failure.
+Domain::Domain(const DdsConfig& config) try : Domain(config.domain_id, domain_config_string(config)) {
+} catch (const DdsError& e) {
+  if (config.network == "loopback" || e.code() == DDS_RETCODE_PRECONDITION_NOT_MET) throw;
+  throw config::ConfigError(config.network, {{"/dds/network", std::string("Cyclone DDS refused the profile: ") + e.what()}});
+}
 
 Domain::Domain(std::uint32_t domain_id, const std::string& config_string) : id_(domain_id) {
   const dds_entity_t rc = dds_create_domain(domain_id, config_string.c_str());

@@ -166,3 +166,30 @@ TEST(TorsiondCli, MissingDefaultConfigIsAConfigError) {
   EXPECT_EQ(r.status, 2);
   EXPECT_TRUE(contains(r.err, "cannot open file")) << r.err;
 }
+
+// Issue 13, item 4: a profile Cyclone refuses (an unknown element) or that names an interface
+// this host lacks passed --check-config, then failed at start with 1 (systemd restarting it).
+TEST(TorsiondCli, Issue13CheckConfigAsksCycloneAboutTheProfile) {
+  TempDir dir;
+  const std::vector<std::pair<std::string, std::string>> profiles = {
+      {"<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces>"
+       "<NoSuchElement/></General></Domain></CycloneDDS>",
+       "NoSuchElement"},
+      {"<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface name=\"nosuch9\"/></Interfaces>"
+       "</General></Domain></CycloneDDS>",
+       "nosuch9"}};
+  for (const auto& [xml, needle] : profiles) {
+    const std::string profile = dir.file("rig.xml");
+    write_file(profile, xml);
+    json doc = shipped();
+    doc["dds"]["network"] = profile;
+    const std::string path = dir.file("rig.json");
+    write_file(path, doc.dump(2));
+    const auto r = run({kTorsiond, "--check-config", path, "--skip-plugins"});
+    EXPECT_EQ(r.status, 2) << r.err;
+    bool found = false;
+    for (const auto& line : lines(r.err, path))
+      found = found || (contains(line, path + ": /dds/network: ") && contains(line, needle));
+    EXPECT_TRUE(found) << r.err;
+  }
+}

@@ -1,10 +1,14 @@
 // SPDX-License-Identifier: Apache-2.0
+#include <link.h>
+
 #include <filesystem>
 #include <fstream>
 
+#include <dds/dds.h>
 #include <gtest/gtest.h>
 
 #include "daemon/dds/dds_config.hpp"
+#include "daemon/dds/profile_check.hpp"
 
 namespace {
 
@@ -93,15 +97,18 @@ TEST(DdsConfig, LoopbackProfilePinsEverythingToLo) {
   EXPECT_EQ(dds::domain_config_string(c), xml);
 }
 
+constexpr const char* kLoProfile =
+    "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces>"
+    "</General></Domain></CycloneDDS>";
+
 TEST(DdsConfig, ProfileFileIsReadWithoutItsXmlDeclaration) {
-  const std::string path = temp_file("torsion-profile.xml",
-                                     "<?xml version=\"1.0\"?>\n<CycloneDDS><Domain id=\"any\"/></CycloneDDS>\n");
+  const std::string path = temp_file("torsion-profile.xml", std::string("<?xml version=\"1.0\"?>\n") + kLoProfile + "\n");
   DdsConfig c;
   const auto p = parse({{"network", path}}, c);
   ASSERT_TRUE(p.empty()) << p.format("t");
   const std::string text = dds::domain_config_string(c);
   EXPECT_EQ(text.find("<?xml"), std::string::npos);
-  EXPECT_NE(text.find("<CycloneDDS><Domain id=\"any\"/></CycloneDDS>"), std::string::npos);
+  EXPECT_NE(text.find(kLoProfile), std::string::npos);
   std::filesystem::remove(path);
 }
 
@@ -121,6 +128,102 @@ TEST(DdsConfig, SecurityFragmentNamesPluginsAndDocuments) {
   }
   EXPECT_NE(dds::domain_config_string(c).find(xml), std::string::npos);
   std::filesystem::remove(f);
+}
+
+// Issue 13, item 6: -1 was answered with the range [0, 4294967295].
+TEST(DdsConfig, Issue13DomainIdRangeNamesTheDdsRange) {
+  for (const nlohmann::json& bad : {nlohmann::json(-1), nlohmann::json(231), nlohmann::json(4294967296.0)}) {
+    DdsConfig c;
+    const auto p = parse({{"domain_id", bad}}, c);
+    ASSERT_EQ(p.size(), 1u) << bad;
+    EXPECT_NE(p.list()[0].message.find("in [0, 230]"), std::string::npos) << p.list()[0].message;
+    EXPECT_EQ(p.list()[0].message.find("4294967295"), std::string::npos) << p.list()[0].message;
+  }
+}
+
+// Issue 13, item 4: a profile that would leave Cyclone on its defaults (every interface,
+// multicast) is refused at /dds/network, saying why, instead of being used.
+TEST(DdsConfig, Issue13EmptyMalformedAndWrongDomainProfilesAreRefused) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"", "is empty"},
+      {"  \n\t", "is empty"},
+      {"<CycloneDDS><Domain id=\"any\">", "not well-formed XML"},
+      {"<Cyclone><Domain/></Cyclone>", "root element must be <CycloneDDS>"},
+      {"<CycloneDDS><Domain id=\"7\"><General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces></General>"
+       "</Domain></CycloneDDS>",
+       "has no <Domain> for domain 0 (its domains: 7)"},
+      {"<CycloneDDS><Domain id=\"any\"><General><AllowMulticast>false</AllowMulticast></General></Domain></CycloneDDS>",
+       "names no network interface"},
+      {"<CycloneDDS><Domain><General><Interfaces><NetworkInterface name=\"nosuch9\"/></Interfaces></General>"
+       "</Domain></CycloneDDS>",
+       "names network interface 'nosuch9', which this host does not have"},
+  };
+  for (const auto& [xml, why] : cases) {
+    const std::string path = temp_file("torsion-bad-profile.xml", xml);
+    DdsConfig c;
+    const auto p = parse({{"network", path}}, c);
+    ASSERT_TRUE(has_problem_at(p, "/dds/network")) << xml;
+    EXPECT_NE(p.format("t").find(why), std::string::npos) << xml << "\n" << p.format("t");
+    EXPECT_NE(p.format("t").find(path), std::string::npos) << p.format("t");
+    std::filesystem::remove(path);
+  }
+}
+
+TEST(DdsConfig, Issue13ProfilesNamingTheirInterfacesPass) {
+  for (const std::string& xml :
+       {std::string(kLoProfile),
+        std::string("<CycloneDDS xmlns=\"https://cdds.io/config\"><Domain id=\"0\"><General>"
+                    "<Interfaces><NetworkInterface address=\"127.0.0.1\"/></Interfaces></General></Domain>"
+                    "<Domain id=\"5\"/></CycloneDDS>"),
+        std::string("<CycloneDDS><Domain><General><NetworkInterfaceAddress>lo</NetworkInterfaceAddress></General>"
+                    "</Domain></CycloneDDS>")}) {
+    const std::string path = temp_file("torsion-good-profile.xml", xml);
+    DdsConfig c;
+    const auto p = parse({{"network", path}}, c);
+    EXPECT_TRUE(p.empty()) << xml << "\n" << p.format("t");
+    std::filesystem::remove(path);
+  }
+}
+
+// Cyclone's own verdict, which --check-config asks for: an element it does not know.
+TEST(DdsConfig, Issue13ProbeReportsWhatCycloneRefuses) {
+  const std::string bad =
+      "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces>"
+      "<NoSuchElement/></General></Domain></CycloneDDS>";
+  EXPECT_TRUE(dds::check_profile_xml(bad, 0).empty());  // structurally fine: only Cyclone knows its schema
+  const auto problems = dds::probe_domain_config(0, bad);
+  ASSERT_FALSE(problems.empty());
+  std::string all;
+  for (const auto& x : problems) all += x + "\n";
+  EXPECT_NE(all.find("NoSuchElement"), std::string::npos) << all;
+  EXPECT_TRUE(dds::probe_domain_config(0, dds::loopback_profile_xml()).empty());
+}
+
+// Issue 13, item 7: the security plugins' folder was hard-coded to x86_64. It is the one beside
+// the libddsc this binary runs with, whatever the architecture.
+TEST(DdsConfig, Issue13SecurityPluginDirIsBesideLibddsc) {
+  // The libddsc this process loaded, whatever its file name (Debian: libddsc.so.0debian).
+  std::string loaded;
+  dl_iterate_phdr(
+      [](dl_phdr_info* info, std::size_t, void* out) {
+        const std::string name = info->dlpi_name != nullptr ? info->dlpi_name : "";
+        if (name.find("/libddsc.so") == std::string::npos) return 0;
+        *static_cast<std::string*>(out) = name;
+        return 1;
+      },
+      &loaded);
+  ASSERT_FALSE(loaded.empty());
+  const auto lib_dir = std::filesystem::canonical(loaded).parent_path();
+  const std::filesystem::path dir = dds::default_security_plugin_dir();
+  EXPECT_EQ(std::filesystem::weakly_canonical(dir).parent_path(), lib_dir);
+  if (!std::filesystem::exists(dir / "libdds_security_auth.so"))
+    GTEST_SKIP() << "DDS Security plugins not installed in " << dir;
+  DdsConfig c;
+  c.security.enabled = true;
+  for (std::string* f : {&c.security.identity_ca, &c.security.identity_certificate, &c.security.private_key,
+                         &c.security.permissions_ca, &c.security.governance, &c.security.permissions})
+    *f = "/etc/torsion/x.pem";
+  EXPECT_NE(dds::security_xml(c.security).find((dir / "libdds_security_auth.so").string()), std::string::npos);
 }
 
 }  // namespace

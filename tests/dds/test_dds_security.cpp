@@ -19,7 +19,7 @@ namespace {
 namespace dds = torsion::daemon::dds;
 namespace fs = std::filesystem;
 
-constexpr const char* kPluginDir = "/usr/lib/x86_64-linux-gnu/libddsc0debian";
+const std::string kPluginDir = dds::default_security_plugin_dir();
 
 dds::SecurityConfig identity(const fs::path& dir, const std::string& who) {
   dds::SecurityConfig s;
