@@ -15,7 +15,7 @@ target_link_libraries(torsiond_config
   PRIVATE torsion_warnings)
 
 add_library(torsiond_app STATIC cli.cpp logging.cpp notify.cpp signals.cpp parts.cpp plugin_check.cpp lifecycle.cpp
-            state_dir.cpp)
+            state_dir.cpp instance_guard.cpp drop_watch.cpp)
 target_link_libraries(torsiond_app
   PUBLIC torsiond_config torsiond_pipeline torsiond_dds spdlog::spdlog CLI11::CLI11 PkgConfig::SYSTEMD Threads::Threads
   PRIVATE torsion_warnings)

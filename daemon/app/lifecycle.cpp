@@ -18,9 +18,11 @@
 #include "daemon/app/notify.hpp"
 #include "daemon/app/parts.hpp"
 #include "daemon/app/progress_watchdog.hpp"
+#include "daemon/app/instance_guard.hpp"
 #include "daemon/app/signals.hpp"
 #include "daemon/app/state_dir.hpp"
 #include "daemon/app/threads.hpp"
+#include "daemon/dds/dds_config.hpp"
 
 namespace torsion::daemon::app {
 
@@ -47,6 +49,15 @@ void log_problems(spdlog::level::level_enum level, const config::ConfigError& e)
 void log_thread_table() {
   for (const auto& row : kThreadTable)
     spdlog::debug("thread {:<10} x {:<13} {:<16} {}", row.name, row.count, row.owner, row.role);
+}
+
+InstanceGuard claim_identity(const DaemonConfig& cfg) {
+  return InstanceGuard(cfg.dds.domain_id, cfg.dds.partition, dds::node_name(cfg.dds));
+}
+
+bool identity_changes(const DaemonConfig& a, const DaemonConfig& b) {
+  return a.dds.domain_id != b.dds.domain_id || a.dds.partition != b.dds.partition ||
+         dds::node_name(a.dds) != dds::node_name(b.dds);
 }
 
 // Builds and starts the parts; nullptr (and the exit status in `status`) on failure.
@@ -80,6 +91,12 @@ class Daemon {
       return kExitConfigError;
     }
     apply_log_level();
+    try {
+      guard_ = claim_identity(cfg_);  // before the pid file: a second daemon must not overwrite it
+    } catch (const std::runtime_error& e) {
+      spdlog::error("cannot start: {}", e.what());
+      return kExitRuntimeFailure;
+    }
     spdlog::info("torsiond starting: config {}, {} source(s), {} channel(s); parts: pipeline and DDS publisher",
                  cfg_.path, cfg_.sources.size(), cfg_.channels.size());
     log_thread_table();
@@ -143,6 +160,7 @@ class Daemon {
         next_ping = t + ping_period;
       }
       if (t >= next_status) {
+        for (const auto& warning : parts_->drop_warnings()) spdlog::warn("{}", warning);
         const std::string line = parts_->status_line();
         if (t >= next_info) {
           spdlog::info("status: {}", line);
@@ -184,6 +202,16 @@ class Daemon {
       notifier_.ready(running_status() + " (last reload refused: invalid config)");
       return true;
     }
+    InstanceGuard next_guard;
+    if (identity_changes(cfg_, next)) {
+      try {
+        next_guard = claim_identity(next);
+      } catch (const std::runtime_error& e) {
+        spdlog::error("reload refused, keeping the running configuration: {}", e.what());
+        notifier_.ready(running_status() + " (last reload refused: DDS identity taken)");
+        return true;
+      }
+    }
     parts_.reset();  // stops: the new parts may need the same devices
     int status = kExitOk;
     parts_ = start_parts(next, status);
@@ -193,6 +221,7 @@ class Daemon {
         write_pid_file(next.state_dir);
       }
       cfg_ = std::move(next);
+      if (next_guard.held()) guard_ = std::move(next_guard);
       apply_log_level();
       spdlog::info("reloaded: {} source(s), {} channel(s)", cfg_.sources.size(), cfg_.channels.size());
     } else {
@@ -224,6 +253,7 @@ class Daemon {
   SignalChannel& signals_;
   ServiceNotifier notifier_;
   DaemonConfig cfg_;
+  InstanceGuard guard_;  // this host's claim on the DDS identity, held for the daemon's life
   std::unique_ptr<Parts> parts_;
   std::optional<ProgressWatchdog> watchdog_;
   bool stalled_ = false;

@@ -3,6 +3,7 @@
 
 #include <chrono>
 
+#include "daemon/app/drop_watch.hpp"
 #include "daemon/dds/publisher.hpp"
 #include "daemon/pipeline/pipeline.hpp"
 
@@ -16,6 +17,7 @@ struct Parts::Impl {
                                std::chrono::duration<double>(cfg.status_period_s))) {}
   pipeline::Pipeline pipeline;
   dds::Publisher publisher;
+  DropWatch drops{std::chrono::seconds(10)};  // at most one warning per source/channel per 10 s
 };
 
 Parts::Parts(const DaemonConfig& cfg) : impl_(std::make_unique<Impl>(cfg)) {}
@@ -46,6 +48,10 @@ std::string Parts::status_line() const {
   line += ", published " + std::to_string(impl_->publisher.published()) + ", publish errors " +
           std::to_string(impl_->publisher.errors());
   return line;
+}
+
+std::vector<std::string> Parts::drop_warnings() {
+  return impl_->drops.update(impl_->pipeline.status(), std::chrono::steady_clock::now());
 }
 
 }  // namespace torsion::daemon::app

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "daemon/app/daemon_config.hpp"
 
@@ -28,6 +29,8 @@ class Parts {
   [[nodiscard]] std::uint64_t progress() const noexcept;
   // One line of counters for the periodic status log.
   [[nodiscard]] std::string status_line() const;
+  // Sustained drops since the last call, as warning lines (drop_watch.hpp).
+  [[nodiscard]] std::vector<std::string> drop_warnings();
 
  private:
   struct Impl;

@@ -33,6 +33,13 @@ io::SampleKind sample_kind(torsion_channel_kind kind) noexcept {
   }
 }
 
+std::string format_rate(double hz) {
+  std::ostringstream s;
+  s.precision(4);
+  s << hz;
+  return s.str();
+}
+
 struct LoadedSource {
   std::shared_ptr<SourceInstance> instance;  // null: failed
   std::string error;
@@ -75,7 +82,7 @@ Pipeline::Pipeline(PipelineConfig cfg, AnalyzerFactory factory) : cfg_(std::move
 
   // 2. Channels: check against what each source declares, build links and analysis.
   results_ = std::make_unique<ResultRing>(cfg_.channels.size(), cfg_.timing.result_ring_capacity);
-  std::vector<std::vector<ChannelLink*>> routes(cfg_.sources.size());
+  std::vector<std::vector<std::shared_ptr<ChannelLink>>> routes(cfg_.sources.size());
   for (std::size_t s = 0; s < cfg_.sources.size(); ++s)
     if (loaded[s].instance) routes[s].assign(loaded[s].instance->channels().size(), nullptr);
   for (std::size_t c = 0; c < cfg_.channels.size(); ++c) {
@@ -110,6 +117,17 @@ Pipeline::Pipeline(PipelineConfig cfg, AnalyzerFactory factory) : cfg_(std::move
       }
       kind = d.kind;
       rate_hz = d.nominal_rate_hz;
+      // eq. 40: an edge period is counted in counter-clock ticks; under 2 ticks per edge the IAS
+      // is quantisation noise and the chain makes no windows (issue 13: 2^24 lines at 80 MHz).
+      if (ch.input == ChannelInput::encoder_ticks && ch.encoder.counter_clock_hz > 0 &&
+          d.nominal_rate_hz > 0.5 * ch.encoder.counter_clock_hz) {
+        problems.add(ch.pointer + "/encoder/counter_clock_hz",
+                     "source '" + cfg_.sources[ch.source].name + "' delivers " + format_rate(d.nominal_rate_hz) +
+                         " edges/s, more than half the counter clock (" + format_rate(ch.encoder.counter_clock_hz) +
+                         " Hz): under 2 counts per edge period no speed can be measured (eq. 40); lower the "
+                         "lines per revolution or the speed, or raise the clock");
+        continue;
+      }
       if (ch.input == ChannelInput::encoder_ticks && d.lines_per_rev != 0 &&
           (d.lines_per_rev != ch.encoder.lines_per_rev ||
            std::abs(d.counter_clock_hz - ch.encoder.counter_clock_hz) > 1e-9 * ch.encoder.counter_clock_hz))
@@ -118,14 +136,14 @@ Pipeline::Pipeline(PipelineConfig cfg, AnalyzerFactory factory) : cfg_(std::move
                      ch.name, d.lines_per_rev, d.counter_clock_hz, ch.encoder.lines_per_rev, ch.encoder.counter_clock_hz);
     }
     try {
-      links_.push_back(std::make_unique<ChannelLink>(ch.name, ch.ring, sample_kind(kind)));
+      links_.push_back(std::make_shared<ChannelLink>(ch.name, ch.ring, sample_kind(kind)));
     } catch (const std::exception& e) {
       problems.add(ch.pointer + "/ring", e.what());
       continue;
     }
     ChannelLink& link = *links_.back();
     if (!inst) link.source_failed.store(true);
-    else routes[ch.source][ch.source_channel] = &link;
+    else routes[ch.source][ch.source_channel] = links_.back();
     try {
       channels_.push_back(std::make_unique<ChannelAnalysis>(c, ch, cfg_.sources[ch.source].name, link, *results_,
                                                             factory, rate_hz, cfg_.timing));

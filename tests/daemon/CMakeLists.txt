@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: Apache-2.0
 # torsiond: the config document, the command line and the service lifecycle (docs/operations.md).
 torsion_add_gtest(test_daemon_config SOURCES test_daemon_config.cpp LIBS torsiond_config LABELS daemon)
-torsion_add_gtest(test_daemon_units SOURCES test_progress_watchdog.cpp test_logging.cpp LIBS torsiond_app LABELS daemon)
+torsion_add_gtest(test_daemon_units SOURCES test_progress_watchdog.cpp test_logging.cpp test_drop_watch.cpp LIBS torsiond_app
+  LABELS daemon)
 
 add_library(torsiond_test_process STATIC process.cpp)
 target_link_libraries(torsiond_test_process PRIVATE torsion_warnings)

@@ -204,3 +204,18 @@ TEST(TorsiondLifecycle, ReteachSignalsTheRunningDaemonThroughThePidFile) {
   ASSERT_EQ(d.child->wait(2s).value_or(-1), 0) << d.log();
   EXPECT_FALSE(std::ifstream(state.file("torsiond.pid")).good());
 }
+
+// Issue 13, item 3b: a second daemon on the same config (same domain, partition and node) would
+// publish the same keys as the first, interleaved. It refuses to start and names the first.
+TEST(TorsiondLifecycle, Issue13SecondDaemonOnTheSameIdentityRefusesToStart) {
+  Daemon d("twice");
+  ASSERT_TRUE(d.notify.wait_for("READY=1", kStartTimeout)) << d.log();
+  const auto second = torsion::test::run({kTorsiond, "--config", d.config}, {"NOTIFY_SOCKET="}, 20s);
+  EXPECT_EQ(second.status, 1) << second.err;
+  EXPECT_NE(second.err.find("another torsiond (pid " + std::to_string(d.child->pid()) + ") already publishes node"),
+            std::string::npos)
+      << second.err;
+  EXPECT_TRUE(d.child->running());
+  d.child->signal(SIGTERM);
+  ASSERT_EQ(d.child->wait(2s).value_or(-1), 0) << d.log();
+}

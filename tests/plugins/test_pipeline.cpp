@@ -310,3 +310,26 @@ TEST(Pipeline, FullResultRingIsCounted) {
   while (p.results().try_pop(r)) ++n;
   EXPECT_EQ(n, 4U);
 }
+
+// Issue 13, item 3c: 2^24 lines per revolution at an 80 MHz counter made a daemon that said
+// ready and then made no windows. More edges per second than half the counter clock is refused
+// up front, at the channel's encoder block.
+TEST(Pipeline, Issue13EdgeRateAboveHalfTheCounterClockIsRefused) {
+  PipelineConfig cfg = base_config();
+  cfg.sources = {source("fast", "test_good", {{"rate_hz", 5e7}, {"ias", false}})};
+  cfg.channels = {channel("fast_ch", 0, ChannelInput::encoder_ticks, 1024, 512)};
+  cfg.channels[0].encoder.counter_clock_hz = 80e6;
+  cfg.channels[0].encoder.lines_per_rev = 5000;
+  try {
+    Pipeline p(cfg, fake_factory());
+    ADD_FAILURE() << "a source delivering 5e7 edges/s to an 80 MHz counter was accepted";
+  } catch (const torsion::config::ConfigError& e) {
+    ASSERT_EQ(e.problems().size(), 1u) << e.what();
+    EXPECT_EQ(e.problems()[0].pointer, "/channels/0/encoder/counter_clock_hz");
+    EXPECT_NE(std::string(e.what()).find("delivers 5e+07 edges/s, more than half the counter clock (8e+07 Hz)"),
+              std::string::npos)
+        << e.what();
+  }
+  cfg.sources[0].options["rate_hz"] = 3e7;  // 2.7 counts per edge: accepted
+  EXPECT_NO_THROW(Pipeline(cfg, fake_factory()));
+}
