@@ -10,6 +10,8 @@
 // Never log from a per-sample path: count there, and let the status period report the counts.
 
 #include <memory>
+#include <string>
+#include <string_view>
 
 #include <spdlog/logger.h>
 
@@ -28,5 +30,11 @@ std::shared_ptr<spdlog::logger> setup_logging(LogTarget target, LogLevel level);
 
 // Changes the level of the default logger (config reload, CLI).
 void set_log_level(LogLevel level);
+
+// Control characters (< 0x20, DEL) as \n, \t, \r or \xNN, so that a config string cannot start
+// a forged log line or send escape sequences to a terminal. Other bytes (UTF-8) pass unchanged.
+[[nodiscard]] std::string escape_control(std::string_view text);
+// A sink that escapes every message's control characters, then hands it to `inner`.
+[[nodiscard]] spdlog::sink_ptr escaping_sink(spdlog::sink_ptr inner);
 
 }  // namespace torsion::daemon::app

@@ -9,8 +9,11 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <memory>
+#include <sstream>
 #include <string>
 
+#include <spdlog/sinks/ostream_sink.h>
 #include <spdlog/spdlog.h>
 
 namespace app = torsion::daemon::app;
@@ -61,4 +64,19 @@ TEST(Logging, LevelFollowsConfigAndOverrides) {
   EXPECT_TRUE(logger->should_log(spdlog::level::trace));
   app::set_log_level(app::LogLevel::kOff);
   EXPECT_FALSE(logger->should_log(spdlog::level::critical));
+}
+
+// Issue 13, item 6: a config string with a newline, ESC or NUL was echoed raw into the log, so a
+// source name could forge a log line.
+TEST(Logging, Issue13ControlCharactersInMessagesAreEscaped) {
+  EXPECT_EQ(app::escape_control(std::string("a\nb\tc\rd\x1b[31me\x7f") + std::string(1, '\0') + "\xc3\xa9"),
+            "a\\nb\\tc\\rd\\x1b[31me\\x7f\\x00\xc3\xa9");
+  std::ostringstream out;
+  auto inner = std::make_shared<spdlog::sinks::ostream_sink_mt>(out);
+  spdlog::logger logger("t", app::escaping_sink(inner));
+  logger.set_pattern("[%l] %v");
+  const std::string name = std::string("rig\n[error] forged line\x1b[2J");
+  logger.warn("source '{}': stalled", name);
+  logger.flush();
+  EXPECT_EQ(out.str(), "[warning] source 'rig\\n[error] forged line\\x1b[2J': stalled\n");
 }

@@ -157,6 +157,11 @@ TEST(TorsionSub, BadArgumentsExitTwo) {
   const auto config = dds::test::unique_config();
   EXPECT_EQ(run_sub(config, "--topic nonsense").exit_code, 2);
   EXPECT_EQ(run_sub(config, "--timeout -1").exit_code, 2);
+  // Issue 13, item 6: NaN passed the check and waited for ever.
+  for (const char* t : {"nan", "-nan", "inf", "1e400", "abc"}) {
+    const auto r = run_sub(config, std::string("--timeout ") + t);
+    EXPECT_EQ(r.exit_code, 2) << t;
+  }
   EXPECT_EQ(run_sub(config, "--network /no/such/profile.xml").exit_code, 2);
   EXPECT_EQ(run_sub(config, "--config /no/such/torsiond.json").exit_code, 2);
 }

@@ -13,8 +13,10 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <iostream>
 #include <optional>
@@ -143,8 +145,16 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--channel", opt.channel, "Only this channel (status: only its channel entries)");
   app.add_option("--count", opt.count, "Exit 0 after this many samples (0 = unlimited)");
-  app.add_option("--timeout", opt.timeout_s, "Give up after this many seconds (exit 3)")
-      ->check(CLI::NonNegativeNumber);
+  // NonNegativeNumber lets NaN through (every comparison with it is false), and NaN waits for ever.
+  const CLI::Validator finite_non_negative(
+      [](std::string& text) {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        const bool ok = end != text.c_str() && *end == '\0' && std::isfinite(v) && v >= 0.0;
+        return ok ? std::string() : "must be a finite number >= 0, got " + text;
+      },
+      "NUMBER >= 0");
+  app.add_option("--timeout", opt.timeout_s, "Give up after this many seconds (exit 3)")->check(finite_non_negative);
   app.add_option("--config", config_path, "Take the dds section of this torsiond config file");
   app.add_option("--domain", domain_id, "DDS domain id (default: the config's, else 0)")
       ->check(CLI::Range(0, 230));
