@@ -96,14 +96,15 @@ TEST(PipelineAbandon, Issue13AbandonedThreadDoesNotWriteToFreedLinks) {
   cfg.plugin_dir = TORSION_TEST_PLUGIN_DIR;
   cfg.timing.stop_grace = 200ms;
   cfg.timing.read_timeout_ms = 20;
-  // The first stats() call (right after start) hangs 1.5 s; once it returns, the loop measures the
-  // channel's input rate and writes it to the link, a second after the Pipeline was destroyed.
-  cfg.sources = {source("wedged", "test_stall", {{"stats_block_ms", 1500.0}})};
+  // The second stats() call (~270 ms after start; the first is at ~20 ms) hangs 1.5 s. It was made
+  // a stats period after start, so when it returns the loop writes the channel's first input-rate
+  // figure to the link, a second after the Pipeline was destroyed.
+  cfg.sources = {source("wedged", "test_stall", {{"stats_block_ms", 1500.0}, {"stats_block_after_ms", 150.0}})};
   cfg.channels = {channel("wedged_ch", 0, ChannelInput::ias, 1024, 512)};
   {
     Pipeline p(cfg, fake_factory());
     p.start();
-    std::this_thread::sleep_for(200ms);
+    std::this_thread::sleep_for(400ms);  // the stats() call hangs from ~270 ms
     g_quarantine.store(true, std::memory_order_release);
   }  // stop(): the thread is abandoned after stop_grace; the Pipeline frees what it owns
   g_quarantine.store(false, std::memory_order_release);

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // A source that starts fine and then never delivers: read() honours its timeout and returns TIMEOUT.
-// With stats_block_ms, its first stats() call does not return for that long (a plugin wedged in a
-// call, for the host to abandon).
+// With stats_block_ms, its first stats() call made stats_block_after_ms or later after start()
+// does not return for that long (a plugin wedged in a call, for the host to abandon).
 #include <atomic>
 #include <thread>
 
@@ -12,6 +12,7 @@ class TestStall final : public torsion::source::Source {
  public:
   TestStall(torsion::config::ObjectReader& r, const torsion::source::HostContext& /*host*/) {
     r.optional("stats_block_ms", stats_block_ms_, torsion::config::Range::non_negative());
+    r.optional("stats_block_after_ms", stats_block_after_ms_, torsion::config::Range::non_negative());
     r.finish();
     torsion::source::ChannelInfo c;
     c.name = "silent";
@@ -20,7 +21,7 @@ class TestStall final : public torsion::source::Source {
     channels_.push_back(c);
   }
   const std::vector<torsion::source::ChannelInfo>& channels() const noexcept override { return channels_; }
-  void start() override {}
+  void start() override { t0_ = std::chrono::steady_clock::now(); }
   torsion::source::ReadStatus read(std::span<torsion_sample>, std::size_t& count,
                                    std::chrono::milliseconds timeout) override {
     std::this_thread::sleep_for(timeout);
@@ -29,12 +30,15 @@ class TestStall final : public torsion::source::Source {
   }
   void stop() override {}
   void fill_stats(torsion_source_stats&) const noexcept override {
-    if (stats_block_ms_ > 0 && !blocked_.exchange(true))
+    const std::chrono::duration<double, std::milli> since = std::chrono::steady_clock::now() - t0_;
+    if (stats_block_ms_ > 0 && since.count() >= stats_block_after_ms_ && !blocked_.exchange(true))
       std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(stats_block_ms_));
   }
 
  private:
   double stats_block_ms_ = 0;
+  double stats_block_after_ms_ = 0;
+  std::chrono::steady_clock::time_point t0_{};
   mutable std::atomic<bool> blocked_{false};
   std::vector<torsion::source::ChannelInfo> channels_;
 };
