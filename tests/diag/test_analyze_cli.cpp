@@ -162,6 +162,19 @@ TEST_F(AnalyzeCli, PlotWritesFiguresOrSaysWhyNot) {
   }
 }
 
+// Issue 13, item 6: an unwritable --plot folder was "internal error" (exit 1).
+TEST_F(AnalyzeCli, Issue13UnwritablePlotFolderIsAUsageError) {
+  const fs::path sig = write_raw("fault.f32", inner_fault());
+  write_text("fault.json", sidecar());
+  write_text("plain-file", "x");
+  const std::string folder = (dir_ / "plain-file" / "plots").string();  // under a file: cannot exist
+  const Outcome r = run(sig.string() + " --plot " + folder);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("torsion-analyze: --plot " + folder + ": cannot create plot directory"), std::string::npos)
+      << r.err;
+}
+
 TEST_F(AnalyzeCli, BadInputIsAClearErrorNeverACrash) {
   write_text("m.json", sidecar());
   const std::string meta = " --meta " + (dir_ / "m.json").string();

@@ -406,7 +406,14 @@ int run(int argc, char** argv) {
   }
   out.update(analyze::result_json(r, chain));
   if (base) out["baseline"] = baseline_json(*base, std::max(params.classifier.detect_db, o.baseline_margin_db));
-  if (!o.plot_dir.empty()) std::cerr << "torsion-analyze: " << analyze::write_plots(o.plot_dir, l.x, chain, r) << '\n';
+  if (!o.plot_dir.empty()) {
+    // An unwritable --plot folder is the user's to fix (exit 2), not an internal error.
+    try {
+      std::cerr << "torsion-analyze: " << analyze::write_plots(o.plot_dir, l.x, chain, r) << '\n';
+    } catch (const std::runtime_error& e) {
+      throw UsageError("--plot " + o.plot_dir + ": " + e.what());
+    }
+  }
   if (o.json) {
     std::cout << out.dump(1) << '\n';
   } else {
