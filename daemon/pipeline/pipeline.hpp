@@ -73,7 +73,8 @@ class Pipeline {
   PipelineConfig cfg_;
   std::unique_ptr<ResultRing> results_;
   std::unique_ptr<history::HistoryWriter> history_;  // null: no state_dir, disabled, or failed to open
-  std::vector<std::unique_ptr<ChannelLink>> links_;
+  // Shared with the acquisition threads: one abandoned in a plugin call keeps its links alive.
+  std::vector<std::shared_ptr<ChannelLink>> links_;
   std::vector<std::unique_ptr<Acquisition>> sources_;
   std::vector<std::unique_ptr<ChannelAnalysis>> channels_;
   std::int64_t started_steady_ns_ = 0;
