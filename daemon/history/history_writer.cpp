@@ -46,9 +46,12 @@ const char* event_kind(const HistoryEvent& e) noexcept {
 
 std::string health_reason(const HistoryEvent& e) {
   char text[240];
-  const char* level = diag::to_string(static_cast<diag::AlarmLevel>(e.level));
-  int n = std::snprintf(text, sizeof text, "%s -> %s (%s) after %u confirming windows (confidence %.2f)",
-                        state_name(e.previous), state_name(e.state), level, e.windows_confirming, e.confidence);
+  // The level is named when there is one (a change to healthy clears it: nothing to add).
+  const auto level = static_cast<diag::AlarmLevel>(e.level);
+  char level_text[24] = "";
+  if (level != diag::AlarmLevel::cleared) std::snprintf(level_text, sizeof level_text, " (%s)", diag::to_string(level));
+  int n = std::snprintf(text, sizeof text, "%s -> %s%s after %u confirming windows (confidence %.2f)",
+                        state_name(e.previous), state_name(e.state), level_text, e.windows_confirming, e.confidence);
   if (e.has_score && n > 0 && static_cast<std::size_t>(n) < sizeof text)
     std::snprintf(text + n, sizeof text - static_cast<std::size_t>(n), ": score %.1f dB, threshold %.1f, baseline %.1f",
                   e.score_db, e.threshold_db, e.baseline_db);

@@ -100,7 +100,9 @@ TEST(DdsConfig, LoopbackProfilePinsEverythingToLo) {
 // Issue 12: without key hashes a Fast DDS reader noticed torsiond's shutdown only at lease expiry.
 TEST(DdsConfig, EveryProfileGetsKeyHashesForOtherVendors) {
   EXPECT_NE(dds::interop_xml().find("<GenerateKeyhash>true</GenerateKeyhash>"), std::string::npos);
-  const std::string path = temp_file("torsion-rig.xml", "<CycloneDDS><Domain id=\"any\"/></CycloneDDS>\n");
+  const std::string path = temp_file("torsion-rig.xml",
+                                    "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface "
+                                    "name=\"lo\"/></Interfaces></General></Domain></CycloneDDS>\n");
   DdsConfig c;
   const auto p = parse({{"network", path}}, c);
   ASSERT_TRUE(p.empty()) << p.format("t");

@@ -127,6 +127,37 @@ TEST(HistoryWriter, EventsForEachStartAndHealthChange) {
   EXPECT_EQ(r.channels(), std::vector<std::string>{"carrier"}) << "a channel is registered once";
 }
 
+// The bands-and-levels events: the kind names what happened, the reason carries the level and
+// the score against its threshold and baseline.
+TEST(HistoryWriter, LevelAndTeachInEventsCarryTheirKindLevelAndScore) {
+  TempDir dir;
+  {
+    HistoryWriter w(dir.path(), {}, {"carrier"});
+    auto danger = history_row(0, kT0 + kSecondNs, 1, 34.4);
+    danger.event = {true, 1, 1, 0.99, 3};  // inner_race stays inner_race: alert -> danger
+    danger.event.kind = static_cast<std::uint8_t>(daemon::pipeline::AlarmKind::level_change);
+    danger.event.level = static_cast<std::uint8_t>(diag::AlarmLevel::danger);
+    danger.event.has_score = true;
+    danger.event.score_db = 34.4;
+    danger.event.threshold_db = 12.9;
+    danger.event.baseline_db = 0.9;
+    auto taught = history_row(0, kT0 + 2 * kSecondNs, 2, 1.0);
+    taught.event = {true, 4, 0, 0.9, 0};  // unknown -> healthy: the teach-in ended
+    taught.event.kind = static_cast<std::uint8_t>(daemon::pipeline::AlarmKind::taught);
+    ASSERT_TRUE(w.push(0, danger));
+    ASSERT_TRUE(w.push(0, taught));
+    (void)w.write_pending();
+  }
+  const auto events = HistoryReader(history_path(dir.path())).events({});
+  ASSERT_EQ(events.size(), 3U);
+  EXPECT_EQ(events[1].kind, "level");
+  EXPECT_EQ(events[1].reason,
+            "inner_race -> inner_race (danger) after 3 confirming windows (confidence 0.99): score 34.4 dB, "
+            "threshold 12.9, baseline 0.9");
+  EXPECT_EQ(events[2].kind, "teach_in");
+  EXPECT_EQ(events[2].reason, "unknown -> healthy after 0 confirming windows (confidence 0.90)");
+}
+
 TEST(HistoryWriter, AFullQueueDropsAndCounts) {
   TempDir dir;
   WriterOptions opt;
