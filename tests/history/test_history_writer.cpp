@@ -135,15 +135,15 @@ TEST(HistoryWriter, LevelAndTeachInEventsCarryTheirKindLevelAndScore) {
     HistoryWriter w(dir.path(), {}, {"carrier"});
     auto danger = history_row(0, kT0 + kSecondNs, 1, 34.4);
     danger.event = {true, 1, 1, 0.99, 3};  // inner_race stays inner_race: alert -> danger
-    danger.event.kind = static_cast<std::uint8_t>(daemon::pipeline::AlarmKind::level_change);
-    danger.event.level = static_cast<std::uint8_t>(diag::AlarmLevel::danger);
+    danger.event.kind = static_cast<std::uint8_t>(torsion::daemon::pipeline::AlarmKind::level_change);
+    danger.event.level = static_cast<std::uint8_t>(torsion::diag::AlarmLevel::danger);
     danger.event.has_score = true;
     danger.event.score_db = 34.4;
     danger.event.threshold_db = 12.9;
     danger.event.baseline_db = 0.9;
     auto taught = history_row(0, kT0 + 2 * kSecondNs, 2, 1.0);
     taught.event = {true, 4, 0, 0.9, 0};  // unknown -> healthy: the teach-in ended
-    taught.event.kind = static_cast<std::uint8_t>(daemon::pipeline::AlarmKind::taught);
+    taught.event.kind = static_cast<std::uint8_t>(torsion::daemon::pipeline::AlarmKind::taught);
     ASSERT_TRUE(w.push(0, danger));
     ASSERT_TRUE(w.push(0, taught));
     (void)w.write_pending();
