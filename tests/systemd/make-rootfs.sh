@@ -52,7 +52,9 @@ needed_packages() {
 command -v dpkg >/dev/null || fail "dpkg not found (a Debian host is needed)"
 packages=$(needed_packages "$@" | sort -u)
 
-if [ -x "$cache/root/usr/lib/systemd/systemd" ] && [ -f "$cache/root.stamp" ] &&
+# The root is complete when its init exists (path inside the root, relative to it).
+init_in_root=usr/lib/systemd/systemd
+if [ -x "$cache/root/$init_in_root" ] && [ -f "$cache/root.stamp" ] &&
    [ -z "$(comm -23 <(echo "$packages") <(sort -u "$cache/root.stamp"))" ]; then
   rm -f "$err_file"
   exit 0
