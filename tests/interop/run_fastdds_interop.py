@@ -10,7 +10,11 @@ Checks (docs/topics.md, "Other DDS implementations"):
   - Fast DDS stayed on loopback: all its UDP sockets are bound to 127.0.0.1 and it joined no
     multicast group;
   - when torsiond stops (SIGINT) its writers and participant leave explicitly ("removed"),
-    not by lease expiry ("dropped"); the delays are printed.
+    not by lease expiry ("dropped"); the delays are printed. The participant's disposal goes
+    out once, best-effort (SPDP, RTPS 2.2 section 8.5.3), and torsiond's process is gone before
+    anything could resend the writers' disposals, so one lost burst on a loaded machine ends
+    in lease expiry even when everything is right. A lease expiry is therefore run once more;
+    two in a row fail (without the key hash Fast DDS ignores the disposals every time).
 Exit 0 on success, 1 on a failed check (with the reason).
 """
 import argparse
@@ -159,6 +163,10 @@ def wait_for(pred, timeout_s, what):
     fail("timed out after %.0f s waiting for %s" % (timeout_s, what))
 
 
+class LeaseExpiry(Exception):
+    """torsiond's participant left by lease expiry, not explicitly."""
+
+
 def shutdown_report(events, stop_ns):
     # torsiond's participant: the one that owns the matched writers (torsion-sub's own two
     # participants, and any other in the domain, leave at other times).
@@ -173,14 +181,14 @@ def shutdown_report(events, stop_ns):
     dropped = [e for e in after if e["event"] == "participant_dropped"]
     removed = [e for e in after if e["event"] == "participant_removed"]
     if dropped or not removed:
-        fail("torsiond's participant was not removed explicitly (lease expiry instead): %s" % after)
+        raise LeaseExpiry("torsiond's participant was not removed explicitly (lease expiry instead): %s"
+                          % after)
     ms = lambda e: (e["received_ns"] - stop_ns) / 1e6
     print("shutdown: SIGINT -> writers unmatched after %.0f ms, participant removed after %.0f ms"
           % (max(ms(e) for e in unmatched), ms(removed[0])), flush=True)
 
 
-def run(args):
-    work = args.work_dir
+def run(args, work):
     os.makedirs(work, exist_ok=True)
     config, dds = write_config(args, work)
     where = ["--domain", str(dds["domain_id"]), "--partition", dds["partition"]]
@@ -239,7 +247,14 @@ def main():
         if rc is not None:
             return rc
         print("note: unshare not permitted; running in this namespace (the profiles pin loopback)")
-    return run(args)
+    try:
+        return run(args, os.path.join(args.work_dir, "1"))
+    except LeaseExpiry as e:
+        print("note: %s; running once more" % e, flush=True)
+    try:
+        return run(args, os.path.join(args.work_dir, "2"))
+    except LeaseExpiry as e:
+        fail("%s (twice in a row)" % e)
 
 
 if __name__ == "__main__":
