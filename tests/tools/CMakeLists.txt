@@ -12,3 +12,8 @@ torsion_add_gtest(test_tools_sim_schedule SOURCES test_sim_schedule.cpp LIBS nlo
                   TIMEOUT 300)
 add_dependencies(test_tools_sim_schedule torsion-sim)
 target_compile_definitions(test_tools_sim_schedule PRIVATE TORSION_SIM_EXE="$<TARGET_FILE:torsion-sim>")
+
+# torsion-sub's terminal view, built from the tool's own source.
+torsion_add_gtest(test_tools_live_view SOURCES test_live_view.cpp ${PROJECT_SOURCE_DIR}/tools/torsion-sub/live_view.cpp
+                  LIBS nlohmann_json::nlohmann_json)
+target_include_directories(test_tools_live_view PRIVATE ${PROJECT_SOURCE_DIR}/tools/torsion-sub)

@@ -32,6 +32,14 @@ std::string bold_state(const std::string& state, std::size_t width) {
   return "\x1b[1;31m" + padded + "\x1b[0m";
 }
 
+// The alarm level padded to `width`: yellow at alert, bold red at danger (issue 11's levels).
+std::string bold_level(const std::string& level, std::size_t width) {
+  const std::string padded = pad(level, width);
+  if (level == "alert") return "\x1b[33m" + padded + "\x1b[0m";
+  if (level == "danger") return "\x1b[1;31m" + padded + "\x1b[0m";
+  return padded;
+}
+
 }  // namespace
 
 std::string LiveView::key_of(const json& s) {
@@ -68,7 +76,7 @@ void LiveView::draw() {
 void LiveView::draw_indicators(std::string& screen) const {
   screen += pad("channel", 14) + pad("window", 8) + pad("carrier Hz", 11) + pad("rms", 9) +
             pad("crest", 7) + pad("K raw", 8) + pad("K lp", 8) + pad("K med", 8) +
-            pad("diagnosis", 12) + pad("conf", 6) + pad("health", 12) + "quality\n";
+            pad("diagnosis", 12) + pad("conf", 6) + pad("health", 12) + pad("level", 8) + "quality\n";
   for (const auto& [key, s] : latest_) {
     const std::string state = s["diagnosis"].value("state", std::string("?"));
     std::string flags;
@@ -78,7 +86,7 @@ void LiveView::draw_indicators(std::string& screen) const {
               pad(fmt(s["crest_factor"], 2), 7) + pad(fmt(s["kurtosis"]["raw"], 2), 8) +
               pad(fmt(s["kurtosis"]["lp"], 2), 8) + pad(fmt(s["kurtosis"]["med"], 2), 8) +
               bold_state(state, 12) + pad(fmt(s["diagnosis"]["confidence"], 2), 6) +
-              bold_state(s.value("health", std::string("?")), 12) +
+              bold_state(s.value("health", std::string("?")), 12) + bold_level(s.value("level", std::string("?")), 8) +
               (flags.empty() ? "ok" : flags) + "\n";
     for (const auto& f : s["families"]) {
       screen += "    " + pad(f.value("family", std::string()), 15) + "expected " +
@@ -138,12 +146,13 @@ void LiveView::draw_status(std::string& screen) const {
 
 void LiveView::draw_alarms(std::string& screen) const {
   screen += pad("channel", 14) + pad("#", 6) + pad("window", 8) + pad("severity", 10) +
-            pad("change", 26) + pad("conf", 6) + "message\n";
+            pad("change", 26) + pad("level", 18) + pad("conf", 6) + "message\n";
   for (const auto& s : alarms_) {
     screen += pad(s.value("channel", std::string()), 14) + pad(std::to_string(s.value("alarm_index", 0ULL)), 6) +
               pad(std::to_string(s.value("window_index", 0ULL)), 8) +
               pad(s.value("severity", std::string()), 10) +
               pad(s.value("previous", std::string()) + " -> " + s.value("state", std::string()), 26) +
+              pad(s.value("previous_level", std::string()) + " -> " + s.value("level", std::string()), 18) +
               pad(fmt(s["confidence"], 2), 6) + s.value("message", std::string()) + "\n";
   }
 }
