@@ -5,7 +5,7 @@ torsion_add_gtest(test_io
   LIBS torsion::io)
 # Randomised robustness (millions of random/mutated frames and bytes): the gcc build's fuzzing.
 torsion_add_gtest(test_io_random SOURCES test_can_random.cpp LIBS torsion::io TIMEOUT 600)
-# Two threads: the lead runs this label under TORSION_SANITIZE=thread.
+# Two threads. Label tsan: scripts/test runs it under TORSION_SANITIZE=thread.
 torsion_add_gtest(test_io_ring_stress SOURCES test_spsc_ring_stress.cpp LIBS torsion::io Threads::Threads
   LABELS tsan TIMEOUT 600)
 
