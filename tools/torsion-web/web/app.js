@@ -38,7 +38,7 @@ function channel(name) {
     card, tile, facts, last: null, byWindow: new Map(), historyPoints: 0,
     scores: TorsionCharts.trend(box("scores"), "fault scores", ["inner race", "outer race", "ball"], "dB"),
     kurtosis: TorsionCharts.trend(box("kurtosis"), "kurtosis", ["raw", "after LP", "after MED"], "1"),
-    speed: TorsionCharts.trend(box("speed"), "carrier speed", ["carrier"], "Hz", 4),
+    speed: TorsionCharts.trend(box("speed"), "carrier speed", ["carrier"], "Hz", 6),
     envelope: TorsionCharts.spectrum(box("envelope"), "squared-envelope spectrum", "Hz", "(rad/s)\u00b2"),
     raw: TorsionCharts.spectrum(box("raw"), "order spectrum (raw IAS)", "order", "rad/s"),
     envelopeWindow: 0, rawWindow: 0,
