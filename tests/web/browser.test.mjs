@@ -62,6 +62,7 @@ test("the page shows live values, markers at the published frequencies and the a
 
     await page.waitForSelector('#alarms li[data-state="inner_race"]', { timeout: 45_000 });
     await page.waitForSelector('.tile[data-health="inner_race"]', { timeout: 10_000 });
+    await page.waitForSelector('#channel-carrier .channel-alarms li[data-state="inner_race"]', { timeout: 1_000 });
     const alarmText = await page.textContent('#alarms li[data-state="inner_race"]');
     assert.match(alarmText, /carrier: healthy -> inner_race/);
     await h.sleep(1600);  // one more window, so every chart has drawn the fault

@@ -32,6 +32,7 @@ WsSession::WsSession(boost::asio::ip::tcp::socket&& socket, Hub& hub) : ws_(std:
 
 void WsSession::start(http::request<http::string_body> request) {
   ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
+  ws_.read_message_max(kMaxClientMessageBytes);  // clients send only small JSON requests
   ws_.set_option(websocket::stream_base::decorator([](websocket::response_type& res) {
     res.set(http::field::sec_websocket_protocol, std::string(kSubprotocol));
     res.set(http::field::server, "torsion-web");

@@ -22,6 +22,7 @@ namespace torsion::tools::web {
 class WsSession : public std::enable_shared_from_this<WsSession> {
  public:
   static constexpr std::size_t kMaxQueuedBytes = 32U << 20U;
+  static constexpr std::size_t kMaxClientMessageBytes = 64U << 10U;
 
   WsSession(boost::asio::ip::tcp::socket&& socket, Hub& hub);
   void start(boost::beast::http::request<boost::beast::http::string_body> request);

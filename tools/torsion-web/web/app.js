@@ -29,13 +29,14 @@ function channel(name) {
   const tile = el("div", { class: "tile", "data-health": "unknown", "data-level": "cleared" });
   tile.append(el("h3", {}, name), el("div", { class: "state" }, "–"), el("div", { class: "detail" }, ""));
   const facts = el("div", { class: "facts" });
-  head.append(tile, facts);
+  const alarms = el("ol", { class: "channel-alarms" });
+  head.append(tile, facts, alarms);
   const charts = el("div", { class: "charts" });
   card.append(head, charts);
   document.getElementById("channels").append(card);
   const box = (cls) => { const d = el("div", { class: `chart ${cls}` }); charts.append(d); return d; };
   const ch = {
-    card, tile, facts, last: null, byWindow: new Map(), historyPoints: 0,
+    card, tile, facts, alarms, last: null, byWindow: new Map(), historyPoints: 0,
     scores: TorsionCharts.trend(box("scores"), "fault scores", ["inner race", "outer race", "ball"], "dB"),
     kurtosis: TorsionCharts.trend(box("kurtosis"), "kurtosis", ["raw", "after LP", "after MED"], "1"),
     speed: TorsionCharts.trend(box("speed"), "carrier speed", ["carrier"], "Hz", 6),
@@ -117,6 +118,10 @@ function onAlarm(m) {
   li.append(el("time", {}, new Date(m.timestamp_ns / 1e6).toISOString().replace("T", " ").slice(0, 19)),
             el("span", {}, m.message));
   document.getElementById("alarms").prepend(li);
+  // The card keeps its channel's newest few; the list beside the cards has them all.
+  const own = channel(m.channel).alarms;
+  own.prepend(li.cloneNode(true));
+  while (own.children.length > 4) own.lastChild.remove();
 }
 
 function table(headers, rows) {
