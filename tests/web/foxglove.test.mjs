@@ -5,6 +5,8 @@
 // what torsion-sub received over DDS for the same windows.
 import { test } from "node:test";
 import assert from "node:assert/strict";
+import fs from "node:fs";
+import path from "node:path";
 import * as h from "./harness.mjs";
 
 const { FoxgloveClient } = h.npm("@foxglove/ws-protocol");
@@ -172,4 +174,6 @@ test("a token guards the page and the WebSocket, and foreign origins are refused
   } finally {
     assert.equal(await h.stop(web.child), 0);
   }
+  const log = fs.readFileSync(path.join(dir, "torsion-web.log"), "utf8");
+  assert.match(log, /refused origin http:\/\/evil\.example \(allow it with --allow-origin http:\/\/evil\.example\)/);
 });

@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 
 #include <boost/beast/websocket.hpp>
@@ -54,6 +55,8 @@ void HttpSession::do_read() {
 std::string HttpSession::refusal(http::status& status) const {
   const auto origin = sv(request_[http::field::origin]);
   if (!origin_allowed(origin, sv(request_[http::field::host]), hub_.options.allow_origins)) {
+    if (hub_.refused_origins.size() < 64 && hub_.refused_origins.emplace(origin).second)
+      std::cerr << "torsion-web: refused origin " << origin << " (allow it with --allow-origin " << origin << ")\n";
     status = http::status::forbidden;
     return "origin " + std::string(origin) + " is not allowed (torsion-web --allow-origin)";
   }

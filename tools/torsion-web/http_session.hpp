@@ -25,7 +25,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   void do_read();
   void on_read(boost::beast::error_code ec, std::size_t bytes);
   // "" when the request may proceed, else the refusal's reason (the status is in `status`).
-  std::string refusal(boost::beast::http::status& status) const;
+  std::string refusal(boost::beast::http::status& status) const;  // logs a refused origin once
   Response static_file() const;
   Response error(boost::beast::http::status status, const std::string& why) const;
   void respond(Response response);

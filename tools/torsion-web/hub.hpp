@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,7 @@ struct Hub {
   std::function<std::vector<HistoryMessage>()> history;
   std::vector<std::weak_ptr<WsSession>> sessions;
   std::uint64_t dropped_messages = 0;  // not sent to a client whose queue was full
+  std::set<std::string> refused_origins;  // logged once each, so --allow-origin can be set
 
   [[nodiscard]] bool has_channel(std::uint32_t id) const;
   // Sends a message of `channel` to every session subscribed to it.

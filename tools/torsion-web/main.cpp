@@ -77,7 +77,7 @@ void poll_loop(boost::asio::io_context& io, boost::asio::steady_timer& timer, we
 }
 
 int serve(const web::Options& opt, const std::string& www) {
-  web::Hub hub{opt, www, make_channels(!opt.history_path.empty()), 0, {}, {}, 0};
+  web::Hub hub{opt, www, make_channels(!opt.history_path.empty()), 0, {}, {}, 0, {}};
   if (!opt.history_path.empty()) {
     hub.history_channel = hub.channels.back().id;
     hub.history = [&opt] { return web::read_history(opt.history_path, opt.history_hours, kMaxHistoryRows); };
