@@ -160,8 +160,8 @@ test("a token guards the page and the WebSocket, and foreign origins are refused
     assert.equal((await fetch(`${web.base}/uPlot.iife.min.js`, { headers: { cookie } })).status, 200);
     assert.equal((await fetch(`${web.base}/app.js`, { headers: { authorization: `Bearer ${token}` } })).status, 200);
     assert.equal((await fetch(`${web.base}/../CMakeCache.txt?token=${token}`)).status, 404);
-    const refused = (url, headers = {}) => new Promise((resolve) => {
-      const ws = new WebSocket(url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL], { headers });
+    const refused = (url, headers = {}, protocols = [FoxgloveClient.SUPPORTED_SUBPROTOCOL]) => new Promise((resolve) => {
+      const ws = new WebSocket(url, protocols, { headers });
       ws.on("unexpected-response", (_, res) => resolve(res.statusCode));
       ws.on("open", () => { ws.close(); resolve(101); });
       ws.on("error", () => {});
@@ -171,6 +171,7 @@ test("a token guards the page and the WebSocket, and foreign origins are refused
     assert.equal(await refused(`${ws}/?token=${token}`), 101);
     assert.equal(await refused(`${ws}/?token=${token}`, { origin: "http://evil.example" }), 403);
     assert.equal(await refused(`${ws}/?token=${token}`, { origin: `http://127.0.0.1:${web.port}` }), 101);
+    assert.equal(await refused(`${ws}/?token=${token}`, {}, ["some.other.protocol"]), 400);
   } finally {
     assert.equal(await h.stop(web.child), 0);
   }
