@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 # torsion-web (tools/torsion-web, docs/dashboard.md):
-#   test_web_*       unit tests of the protocol framing, the JSON Schemas, the CLI and token checks
+#   test_web_*       unit tests of the protocol framing, the JSON Schemas, the CLI and token checks,
+#                    and the sessions over a real socket without DDS (test_web_server)
 #   web.foxglove     @foxglove/ws-protocol's client (node) against torsion-web beside a torsiond on
 #                    the virtual gearbox: every advertised topic, schemas, values vs torsion-sub
 #   web.browser      headless Chromium (Debian's, driven by playwright-core) loads the page against
@@ -13,6 +14,7 @@ endif()
 torsion_add_gtest(test_web_foxglove SOURCES test_web_foxglove.cpp LIBS torsion_web_core TIMEOUT 60)
 torsion_add_gtest(test_web_schemas SOURCES test_web_schemas.cpp LIBS torsion_web_core TIMEOUT 60)
 torsion_add_gtest(test_web_access SOURCES test_web_access.cpp LIBS torsion_web_core TIMEOUT 60)
+torsion_add_gtest(test_web_server SOURCES test_web_server.cpp LIBS torsion_web_server TIMEOUT 60)
 
 # The node tests: Debian's node, the packages of tools/torsion-web/web/node_modules (npm ci in
 # scripts/install-deps). Without them the tests are declared and skip, naming what is missing.

@@ -20,11 +20,15 @@ target_link_libraries(torsion_web_core
   PUBLIC torsiond_dds torsiond_history nlohmann_json::nlohmann_json Boost::headers
   PRIVATE CLI11::CLI11 torsion_warnings)
 
+# The HTTP/WebSocket sessions without DDS, so a test can drive them over a real socket.
+add_library(torsion_web_server STATIC history_feed.cpp http_session.cpp ws_session.cpp)
+target_link_libraries(torsion_web_server PUBLIC torsion_web_core Threads::Threads PRIVATE torsion_warnings)
+
 include(GNUInstallDirs)
 set(_installed_www ${CMAKE_INSTALL_FULL_DATADIR}/torsion/web)
-add_executable(torsion-web main.cpp bridge.cpp history_feed.cpp http_session.cpp ws_session.cpp)
+add_executable(torsion-web main.cpp bridge.cpp)
 target_compile_definitions(torsion-web PRIVATE TORSION_WEB_INSTALLED_WWW="${_installed_www}")
-target_link_libraries(torsion-web PRIVATE torsion_web_core Threads::Threads torsion_warnings)
+target_link_libraries(torsion-web PRIVATE torsion_web_server torsion_warnings)
 
 set(_page index.html app.js charts.js style.css)
 set(_www ${CMAKE_CURRENT_BINARY_DIR}/www)
