@@ -43,7 +43,9 @@ test("the page shows live values, markers at the published frequencies and the a
 
     await page.waitForFunction(() => {
       const c = window.torsion.channels.carrier;
-      return c && c.last && c.scores.points() >= 4 && c.envelopeWindow > 0 && c.rawWindow > 0 && window.torsion.status;
+      // At least one live window beyond the history's, and both spectra drawn.
+      return c && c.last && c.scores.points() >= 4 && c.scores.points() > c.historyPoints && c.envelopeWindow > 0 &&
+             c.rawWindow > 0 && window.torsion.status;
     }, null, { timeout: 30_000 });
     const shown = await page.evaluate(() => {
       const c = window.torsion.channels.carrier;

@@ -34,9 +34,10 @@ class Server {
     std::filesystem::create_directories(www_);
     std::ofstream(www_ / "index.html") << "<!doctype html><title>t</title>";
     options_.token = std::move(token);
-    hub_ = std::make_unique<web::Hub>(web::Hub{options_, www_.string(),
-                                               {{1, "t/a", "A", json::object()}, {2, "t/b", "B", json::object()}},
-                                               0, {}, {}, 0, {}});
+    // t/a keeps 2 messages per instance for new subscribers (as a transient-local topic), t/b none.
+    hub_ = std::make_unique<web::Hub>(
+        options_, www_.string(),
+        std::vector<web::Channel>{{1, "t/a", "A", json::object(), 2}, {2, "t/b", "B", json::object(), 0}});
     listener_ = std::make_shared<web::Listener>(io_, tcp::endpoint(asio::ip::make_address("127.0.0.1"), 0), *hub_);
     listener_->run();
     thread_ = std::thread([this] { io_.run(); });
@@ -48,8 +49,8 @@ class Server {
   }
   [[nodiscard]] tcp::endpoint endpoint() const { return listener_->local_endpoint(); }
   // Publishing happens on the server's thread, as the DDS poll does.
-  void publish(std::uint32_t channel, std::uint64_t t, std::string payload) {
-    asio::post(io_, [this, channel, t, p = std::move(payload)] { hub_->publish(channel, t, p); });
+  void publish(std::uint32_t channel, std::uint64_t t, std::string payload, std::string key = "k") {
+    asio::post(io_, [this, channel, t, p = std::move(payload), k = std::move(key)] { hub_->publish(channel, k, t, p); });
   }
 
  private:
@@ -137,6 +138,27 @@ TEST(WebServer, DeliversOnlyWhatIsSubscribedInOrder) {
   server.publish(1, 42, "b");  // unsubscribed: not sent
   server.publish(2, 43, "c");
   EXPECT_EQ(c.read_binary(), web::message_data(7, 43, "c"));
+}
+
+TEST(WebServer, ANewSubscriberFirstGetsTheKeptMessagesOfEachInstance) {
+  Server server;
+  // Before anyone subscribed: three messages of instance x, one of y on t/a; one on t/b.
+  server.publish(1, 1, "x1", "x");
+  server.publish(1, 2, "y1", "y");
+  server.publish(1, 3, "x2", "x");
+  server.publish(1, 4, "x3", "x");
+  server.publish(2, 5, "b1");
+  asio::io_context io;
+  Client c(io, server.endpoint());
+  (void)c.read_json();
+  (void)c.read_json();
+  c.send({{"op", "subscribe"}, {"subscriptions", {{{"id", 3}, {"channelId", 2}}, {{"id", 4}, {"channelId", 1}}}}});
+  // t/b keeps nothing; t/a the newest two of x and the one of y, in arrival order.
+  EXPECT_EQ(c.read_binary(), web::message_data(4, 2, "y1"));
+  EXPECT_EQ(c.read_binary(), web::message_data(4, 3, "x2"));
+  EXPECT_EQ(c.read_binary(), web::message_data(4, 4, "x3"));
+  server.publish(2, 6, "b2");  // then live
+  EXPECT_EQ(c.read_binary(), web::message_data(3, 6, "b2"));
 }
 
 TEST(WebServer, RefusesAWebSocketWithoutTheSubprotocol) {

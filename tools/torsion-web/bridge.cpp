@@ -16,6 +16,14 @@ std::int64_t realtime_ns() {
   return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
+// The topic's DDS key as text: Status is keyed by node, spectra by channel and kind, the rest by channel.
+std::string instance_key(const nlohmann::json& j) {
+  if (j.contains("node")) return j["node"].get<std::string>();
+  std::string key = j.value("channel", std::string());
+  if (j.contains("kind")) key += "/" + j["kind"].get<std::string>();
+  return key;
+}
+
 template <class T>
 struct TopicReader {
   TopicReader(const dds::Participant& participant, const dds::Entity& subscriber, const dds::DdsConfig& config)
@@ -30,7 +38,7 @@ struct TopicReader {
       j["topic"] = std::string(dds::topic_name(kind));
       j["received_ns"] = realtime_ns();
       j["source_ns"] = info.source_timestamp;
-      sink(kind, info.source_timestamp, j.dump());
+      sink(kind, instance_key(j), info.source_timestamp, j.dump());
     });
     if (n < 0) throw dds::DdsError("dds_take", n);
     return static_cast<std::size_t>(n);

@@ -15,8 +15,10 @@
 
 namespace torsion::tools::web {
 
-// A sample ready to publish: its topic, DDS source timestamp (ns) and JSON text.
-using SampleSink = std::function<void(daemon::dds::TopicKind, std::int64_t source_ns, std::string json)>;
+// A sample ready to publish: its topic, instance key (the DDS key: "carrier", "carrier/envelope",
+// the node), DDS source timestamp (ns) and JSON text.
+using SampleSink = std::function<void(daemon::dds::TopicKind, const std::string& key, std::int64_t source_ns,
+                                      std::string json)>;
 
 class DdsBridge {
  public:

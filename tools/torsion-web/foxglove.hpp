@@ -27,6 +27,9 @@ struct Channel {
   std::string topic;
   std::string schema_name;
   nlohmann::json schema;
+  // Messages kept per instance (DDS key) and sent to each new subscriber, as the topic's
+  // transient-local writers do for a late DDS reader; 0 keeps none. Not advertised.
+  std::size_t latched = 0;
 };
 
 [[nodiscard]] nlohmann::json server_info(std::string_view name, std::string_view session_id);

@@ -5,7 +5,9 @@
 // so the hub needs no lock.
 
 #include <cstdint>
+#include <deque>
 #include <functional>
+#include <map>
 #include <memory>
 #include <set>
 #include <string>
@@ -20,6 +22,9 @@ namespace torsion::tools::web {
 class WsSession;
 
 struct Hub {
+  Hub(const Options& o, std::string www, std::vector<Channel> advertised)
+      : options(o), www_dir(std::move(www)), channels(std::move(advertised)) {}
+
   const Options& options;
   std::string www_dir;
   std::vector<Channel> channels;
@@ -29,9 +34,22 @@ struct Hub {
   std::uint64_t dropped_messages = 0;  // not sent to a client whose queue was full
   std::set<std::string> refused_origins;  // logged once each, so --allow-origin can be set
 
-  [[nodiscard]] bool has_channel(std::uint32_t id) const;
-  // Sends a message of `channel` to every session subscribed to it.
-  void publish(std::uint32_t channel, std::uint64_t timestamp_ns, const std::string& payload);
+  struct Latched {
+    std::uint64_t sequence = 0;  // arrival order across instances
+    std::uint64_t timestamp_ns = 0;
+    std::string payload;
+  };
+  // channel id -> instance key -> its newest messages (at most the channel's `latched`).
+  std::map<std::uint32_t, std::map<std::string, std::deque<Latched>>> latched;
+  std::uint64_t sequence = 0;
+
+  [[nodiscard]] const Channel* channel(std::uint32_t id) const;
+  [[nodiscard]] bool has_channel(std::uint32_t id) const { return channel(id) != nullptr; }
+  // Sends a message of `channel` to every session subscribed to it, and keeps it for later
+  // subscribers under its instance `key` (the DDS key: channel name, node, channel and kind).
+  void publish(std::uint32_t channel, const std::string& key, std::uint64_t timestamp_ns, const std::string& payload);
+  // The kept messages of a channel, oldest first: what a new subscriber receives first.
+  [[nodiscard]] std::vector<const Latched*> latched_messages(std::uint32_t channel) const;
 };
 
 }  // namespace torsion::tools::web

@@ -43,14 +43,21 @@ std::string default_www_dir() {
   return TORSION_WEB_INSTALLED_WWW;
 }
 
-std::vector<web::Channel> make_channels(bool with_history) {
+// Each topic keeps for new subscribers what its DDS writers keep for late readers (topics.hpp):
+// the last indicator_depth windows and alarm_depth alarms per channel, the newest spectrum per
+// channel and kind, the newest status per node.
+std::vector<web::Channel> make_channels(const web::Options& opt) {
+  const std::size_t depth[] = {static_cast<std::size_t>(opt.dds.indicator_depth), 1, 1,
+                               static_cast<std::size_t>(opt.dds.alarm_depth)};
   std::vector<web::Channel> out;
   std::uint32_t id = 1;
   for (const auto kind : {dds::TopicKind::kIndicators, dds::TopicKind::kSpectra, dds::TopicKind::kStatus,
                           dds::TopicKind::kAlarms}) {
-    out.push_back({id++, std::string(dds::topic_name(kind)), web::schema_name(kind), web::topic_schema(kind)});
+    out.push_back({id, std::string(dds::topic_name(kind)), web::schema_name(kind), web::topic_schema(kind), depth[id - 1]});
+    ++id;
   }
-  if (with_history) out.push_back({id, web::kHistoryTopic, "torsion.history.TrendRow", web::history_schema()});
+  if (!opt.history_path.empty())
+    out.push_back({id, web::kHistoryTopic, "torsion.history.TrendRow", web::history_schema(), 0});
   return out;
 }
 
@@ -63,8 +70,8 @@ void poll_loop(boost::asio::io_context& io, boost::asio::steady_timer& timer, we
   timer.async_wait([&](boost::system::error_code ec) {
     if (ec) return;
     try {
-      bridge.poll([&](dds::TopicKind kind, std::int64_t source_ns, std::string json) {
-        hub.publish(channel_of(kind), static_cast<std::uint64_t>(source_ns), json);
+      bridge.poll([&](dds::TopicKind kind, const std::string& key, std::int64_t source_ns, std::string json) {
+        hub.publish(channel_of(kind), key, static_cast<std::uint64_t>(source_ns), json);
       });
     } catch (const std::exception& e) {
       std::cerr << "torsion-web: " << e.what() << "\n";
@@ -77,7 +84,7 @@ void poll_loop(boost::asio::io_context& io, boost::asio::steady_timer& timer, we
 }
 
 int serve(const web::Options& opt, const std::string& www) {
-  web::Hub hub{opt, www, make_channels(!opt.history_path.empty()), 0, {}, {}, 0, {}};
+  web::Hub hub(opt, www, make_channels(opt));
   if (!opt.history_path.empty()) {
     hub.history_channel = hub.channels.back().id;
     hub.history = [&opt] { return web::read_history(opt.history_path, opt.history_hours, kMaxHistoryRows); };

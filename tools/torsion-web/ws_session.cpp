@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <iostream>
 
 namespace torsion::tools::web {
@@ -14,18 +15,35 @@ namespace websocket = beast::websocket;
 
 }  // namespace
 
-bool Hub::has_channel(std::uint32_t id) const {
+const Channel* Hub::channel(std::uint32_t id) const {
   for (const auto& c : channels) {
-    if (c.id == id) return true;
+    if (c.id == id) return &c;
   }
-  return false;
+  return nullptr;
 }
 
-void Hub::publish(std::uint32_t channel, std::uint64_t timestamp_ns, const std::string& payload) {
+void Hub::publish(std::uint32_t channel_id, const std::string& key, std::uint64_t timestamp_ns,
+                  const std::string& payload) {
+  if (const Channel* c = channel(channel_id); c != nullptr && c->latched > 0) {
+    auto& kept = latched[channel_id][key];
+    kept.push_back({++sequence, timestamp_ns, payload});
+    while (kept.size() > c->latched) kept.pop_front();
+  }
   std::erase_if(sessions, [](const std::weak_ptr<WsSession>& s) { return s.expired(); });
   for (const auto& weak : sessions) {
-    if (auto s = weak.lock()) s->deliver(channel, timestamp_ns, payload);
+    if (auto s = weak.lock()) s->deliver(channel_id, timestamp_ns, payload);
   }
+}
+
+std::vector<const Hub::Latched*> Hub::latched_messages(std::uint32_t channel_id) const {
+  std::vector<const Latched*> out;
+  if (const auto it = latched.find(channel_id); it != latched.end()) {
+    for (const auto& [key, kept] : it->second) {
+      for (const auto& m : kept) out.push_back(&m);
+    }
+  }
+  std::sort(out.begin(), out.end(), [](const Latched* a, const Latched* b) { return a->sequence < b->sequence; });
+  return out;
 }
 
 WsSession::WsSession(boost::asio::ip::tcp::socket&& socket, Hub& hub) : ws_(std::move(socket)), hub_(hub) {}
@@ -84,6 +102,8 @@ void WsSession::subscribe(std::uint32_t subscription_id, std::uint32_t channel_i
     send(status_message(2, "subscribe: " + why).dump(), false);
     return;
   }
+  // What the channel's writers would replay to a late DDS reader, to this subscriber alone.
+  for (const auto* m : hub_.latched_messages(channel_id)) send(message_data(subscription_id, m->timestamp_ns, m->payload), true);
   if (channel_id != hub_.history_channel || !hub_.history) return;
   // The history goes to this subscriber alone, once, at subscription.
   try {

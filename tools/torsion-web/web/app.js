@@ -179,7 +179,10 @@ function connect() {
       const msg = JSON.parse(ev.data);
       if (msg.op === "advertise") {
         msg.channels.forEach((c) => topics.set(c.id, c.topic));
-        ws.send(JSON.stringify({ op: "subscribe", subscriptions: msg.channels.map((c) => ({ id: c.id, channelId: c.id })) }));
+        // The history first (the server answers subscriptions in order): the oldest points come
+        // first, and the windows the live topics repeat are already drawn.
+        const ordered = [...msg.channels].sort((a, b) => (b.topic === "torsion/history/v1") - (a.topic === "torsion/history/v1"));
+        ws.send(JSON.stringify({ op: "subscribe", subscriptions: ordered.map((c) => ({ id: c.id, channelId: c.id })) }));
       } else if (msg.op === "status") {
         console.warn("torsion-web:", msg.message);
       }
