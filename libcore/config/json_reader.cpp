@@ -2,7 +2,9 @@
 #include "config/json_reader.hpp"
 
 #include <array>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -27,6 +29,13 @@ std::string Problems::format(std::string_view source) const {
     out += '\n';
   }
   return out;
+}
+
+std::string describe(std::string_view source, const Problem& p) {
+  std::string out(source);
+  out += ": ";
+  if (!p.pointer.empty()) out += p.pointer + ": ";
+  return out + p.message;
 }
 
 void Problems::throw_if_any(std::string_view source) const {
@@ -131,7 +140,7 @@ constexpr std::size_t kMaxDocumentBytes = std::size_t{64} << 20;
 json load_document(const std::string& path, Problems& problems) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    problems.add("", "cannot open file '" + path + "'");
+    problems.add("", "cannot open file '" + path + "': " + std::strerror(errno));
     return nullptr;
   }
   // Read at most one byte past the cap, so that /dev/zero or a runaway file is refused quickly.

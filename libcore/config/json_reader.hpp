@@ -45,6 +45,11 @@ class Problems {
   std::vector<Problem> list_;
 };
 
+// One problem as a line: "<source>: <pointer>: <message>", or "<source>: <message>" for one about
+// the whole document (empty pointer: the file cannot be opened, is not JSON, ...), so that no
+// message shows an empty "path: : " component.
+[[nodiscard]] std::string describe(std::string_view source, const Problem& p);
+
 class ConfigError : public std::runtime_error {
  public:
   ConfigError(std::string source, std::vector<Problem> problems);

@@ -210,10 +210,57 @@ Mat5Layout mat5_layout(const std::string& path) {
   return l;
 }
 
+// The variables' names for a message; a variable matio lists without a name is a damaged element.
 std::string names_of(const std::vector<VarInfo>& vars) {
   std::string s;
-  for (const auto& v : vars) s += (s.empty() ? "" : ", ") + v.name;
-  return s.empty() ? "(none)" : s;
+  std::size_t unnamed = 0;
+  for (const auto& v : vars) {
+    if (v.name.empty()) {
+      ++unnamed;
+      continue;
+    }
+    s += (s.empty() ? "" : ", ") + v.name;
+  }
+  if (unnamed > 0) s += (s.empty() ? "" : ", ") + std::to_string(unnamed) + " damaged without a name";
+  return s;
+}
+
+// Why matio listed no variable at all (instead of "variables: (none)"): cut short, or damaged.
+std::string no_variables_reason(const Mat5Layout& l) {
+  if (l.missing > 0 && l.whole == 0)
+    return "holds no complete variable: it ends " + std::to_string(l.missing) +
+           " byte(s) before its first variable does (a copy cut short?)";
+  if (l.whole > 0)
+    return "holds no readable variable: its " + std::to_string(l.whole) +
+           " data element(s) after the header are damaged (matio cannot decode any of them)";
+  return "holds no readable variable (nothing after the 128-byte header that matio can decode)";
+}
+
+// matio reads a variable whole (a compressed one inflates in memory), so one declaring more than
+// kMatWholeFactor x max_samples elements is refused before Mat_VarRead allocates it.
+void refuse_oversized(const std::string& path, const ReadOptions& o, const std::string& name,
+                      const std::vector<VarInfo>& vars) {
+  if (o.max_samples == 0) return;
+  const auto it = std::find_if(vars.begin(), vars.end(), [&](const VarInfo& v) { return v.name == name; });
+  const std::size_t whole = o.max_samples > SIZE_MAX / kMatWholeFactor ? SIZE_MAX : o.max_samples * kMatWholeFactor;
+  if (it != vars.end() && it->elements > whole)
+    throw SignalError(path, "variable '" + name + "' declares " +
+                                (it->elements == SIZE_MAX ? std::string("more elements than fit in memory")
+                                                          : std::to_string(it->elements) + " elements") +
+                                ", more than the " + std::to_string(whole) +
+                                " this reader reads whole (the limit is " + std::to_string(o.max_samples) + " samples)");
+}
+
+// The channel read holds more than max_samples: refused, or cut to the limit.
+void apply_limit(const std::string& path, const ReadOptions& o, Signal& s) {
+  if (o.max_samples == 0 || s.samples.size() <= o.max_samples) return;
+  if (o.over_limit == OverLimit::refuse)
+    throw SignalError(path, "variable '" + s.variable + "' holds " + std::to_string(s.samples.size()) +
+                                " samples, more than the " + std::to_string(o.max_samples) +
+                                " this reader is allowed to hold");
+  s.samples.resize(o.max_samples);
+  s.samples.shrink_to_fit();
+  s.cut_at_limit = true;
 }
 
 }  // namespace
@@ -229,8 +276,54 @@ static matvar_t* struct_field(matvar_t* v, const std::string& field) {
   return nullptr;
 }
 
-// The variable choice and the read (see signal_reader.hpp). Only the first `whole` variables
-// (in file order) are complete.
+// The variable (and struct field) to read, as signal_reader.hpp describes the choice.
+struct Chosen {
+  std::string name;
+  std::string field;
+};
+
+static Chosen choose_variable(const std::string& path, const ReadOptions& o, const std::vector<VarInfo>& vars) {
+  auto has = [&](const std::string& n) {
+    return std::any_of(vars.begin(), vars.end(), [&](const VarInfo& v) { return v.name == n; });
+  };
+  Chosen c{o.variable, {}};
+  std::string& name = c.name;
+  if (name.empty()) {
+    if (has("bearing")) return {"bearing", "gs"};
+    std::vector<std::string> de;
+    for (const auto& v : vars)
+      if (ends_with(v.name, "_DE_time") && is_numeric(v.cls)) de.push_back(v.name);
+    if (!de.empty()) {
+      name = de.front();
+      const std::string rec = record_number(path);
+      for (const auto& d : de)
+        if (variable_number(d) == rec) name = d;
+    } else {
+      std::vector<std::string> vectors;
+      for (const auto& v : vars)
+        if (is_numeric(v.cls) && v.elements > 1) vectors.push_back(v.name);
+      if (vectors.size() != 1)
+        throw SignalError(path, "cannot tell which variable holds the signal (variables: " + names_of(vars) +
+                                    "); name one with --variable");
+      name = vectors.front();
+    }
+  } else if (name.front() == '*') {
+    const std::string suffix = name.substr(1);
+    std::string found;
+    for (const auto& v : vars)
+      if (ends_with(v.name, suffix)) found = found.empty() ? v.name : found;
+    if (found.empty())
+      throw SignalError(path, "no variable ending in '" + suffix + "' (variables: " + names_of(vars) + ")");
+    name = found;
+  } else if (const auto dot = name.find('.'); dot != std::string::npos) {
+    c.field = name.substr(dot + 1);
+    name = name.substr(0, dot);
+  }
+  if (!has(name)) throw SignalError(path, "no variable '" + name + "' (variables: " + names_of(vars) + ")");
+  return c;
+}
+
+// The read of the chosen variable. Only the first `whole` variables (in file order) are complete.
 static Signal read_chosen(const std::string& path, const ReadOptions& o, mat_t* mat,
                           const std::vector<VarInfo>& vars, std::size_t whole) {
   auto has = [&](const std::string& n) {
@@ -242,44 +335,8 @@ static Signal read_chosen(const std::string& path, const ReadOptions& o, mat_t* 
   };
   Signal s;
   s.format = Format::mat;
-  std::string name = o.variable;
-  std::string field;
-  if (name.empty()) {
-    if (has("bearing")) {
-      name = "bearing";
-      field = "gs";
-    } else {
-      std::vector<std::string> de;
-      for (const auto& v : vars)
-        if (ends_with(v.name, "_DE_time") && is_numeric(v.cls)) de.push_back(v.name);
-      if (!de.empty()) {
-        name = de.front();
-        const std::string rec = record_number(path);
-        for (const auto& d : de)
-          if (variable_number(d) == rec) name = d;
-      } else {
-        std::vector<std::string> vectors;
-        for (const auto& v : vars)
-          if (is_numeric(v.cls) && v.elements > 1) vectors.push_back(v.name);
-        if (vectors.size() != 1)
-          throw SignalError(path, "cannot tell which variable holds the signal (variables: " + names_of(vars) +
-                                      "); name one with --variable");
-        name = vectors.front();
-      }
-    }
-  } else if (name.front() == '*') {
-    const std::string suffix = name.substr(1);
-    std::string found;
-    for (const auto& v : vars)
-      if (ends_with(v.name, suffix)) found = found.empty() ? v.name : found;
-    if (found.empty())
-      throw SignalError(path, "no variable ending in '" + suffix + "' (variables: " + names_of(vars) + ")");
-    name = found;
-  } else if (const auto dot = name.find('.'); dot != std::string::npos) {
-    field = name.substr(dot + 1);
-    name = name.substr(0, dot);
-  }
-  if (!has(name)) throw SignalError(path, "no variable '" + name + "' (variables: " + names_of(vars) + ")");
+  const auto [name, field] = choose_variable(path, o, vars);
+  refuse_oversized(path, o, name, vars);
 
   VarPtr v(Mat_VarRead(mat, name.c_str()));
   if (!v) throw SignalError(path, "cannot read variable '" + name + "'");
@@ -311,6 +368,7 @@ static Signal read_chosen(const std::string& path, const ReadOptions& o, mat_t* 
       if (r) s.shaft_speed_hz_hint = scalar(r.get()) / 60.0;
     }
   }
+  apply_limit(path, o, s);
   return s;
 }
 
@@ -326,6 +384,8 @@ Signal read_mat(const std::string& path, const ReadOptions& o) {
   // layout.whole of them are complete. The variable read must be; one after it may be cut (the
   // signal is then read, with truncated set). Any failure on a cut file says it looks truncated.
   const Mat5Layout layout = mat5_layout(path);
+  if (std::all_of(vars.begin(), vars.end(), [](const VarInfo& v) { return v.name.empty(); }))
+    throw SignalError(path, no_variables_reason(layout));
   if (layout.missing == 0) return read_chosen(path, o, mat.get(), vars, vars.size());
   const std::string cut = "looks truncated (it ends " + std::to_string(layout.missing) +
                           " byte(s) before its last variable does)";

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "signal/signal_reader.hpp"
+#include "signal/sndfile_errors.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -134,38 +135,69 @@ bool parse_number(std::string_view s, double& v) {
 
 }  // namespace
 
+namespace {
+
+// The refusal for a signal longer than ReadOptions::max_samples; `how_many` says what is known
+// ("declares 536870912 frames", "holds more than ...").
+SignalError over_limit_error(const std::string& path, const std::string& how_many, std::size_t limit) {
+  return SignalError(path, how_many + ", more than the " + std::to_string(limit) +
+                               " samples this reader is allowed to hold (a longer signal would need " +
+                               "that much memory before anything is analysed)");
+}
+
+// Whether `n` samples are over the limit: throws in refuse mode, says so in cut mode.
+bool over_limit(const std::string& path, const ReadOptions& o, std::uint64_t n, const std::string& how_many) {
+  if (o.max_samples == 0 || n <= o.max_samples) return false;
+  if (o.over_limit == OverLimit::refuse) throw over_limit_error(path, how_many, o.max_samples);
+  return true;
+}
+
+}  // namespace
+
 Signal read_sndfile(const std::string& path, const ReadOptions& o) {
   require_readable(path);
   SF_INFO info{};
   std::unique_ptr<SNDFILE, SndCloser> f(sf_open(path.c_str(), SFM_READ, &info));
-  if (!f) throw SignalError(path, std::string("not a readable sound file: ") + sf_strerror(nullptr));
+  if (!f) throw SignalError(path, sndfile_open_error(path, sf_strerror(nullptr)));
   if (info.frames <= 0) throw SignalError(path, "holds no samples");
   if (info.channels <= 0 || o.channel >= static_cast<std::size_t>(info.channels))
     throw SignalError(path, "has " + std::to_string(info.channels) + " channel(s); channel " +
                                 std::to_string(o.channel) + " asked for");
+  const int major = info.format & SF_FORMAT_TYPEMASK;
+  const bool counted = major != SF_FORMAT_OGG && major != SF_FORMAT_MPEG && info.frames != SF_COUNT_MAX;
+  // Checked before a sample is decoded: an 8 MB FLAC of silence declares 2^29 frames.
+  if (counted) over_limit(path, o, static_cast<std::uint64_t>(info.frames),
+                          "declares " + std::to_string(info.frames) + " frames");
   // Float data is read as stored; PCM is scaled to [-1, 1] (libsndfile's default).
   // The header's frame count is not trusted for sizing (a damaged header can claim 2^34
-  // frames): read in blocks until the data ends.
+  // frames): read in blocks of at most 2^18 samples (all channels) until the data or the limit ends.
   const auto chans = static_cast<std::size_t>(info.channels);
-  constexpr sf_count_t kBlockFrames = 65536;
-  std::vector<float> block(static_cast<std::size_t>(kBlockFrames) * chans);
+  const auto block_frames = static_cast<sf_count_t>(std::max<std::size_t>(1, (std::size_t{1} << 18) / chans));
+  std::vector<float> block(static_cast<std::size_t>(block_frames) * chans);
   Signal s;
   s.format = Format::sndfile;
   s.sample_rate_hz = info.samplerate;
   s.variable = "channel " + std::to_string(o.channel);
+  // One frame past the limit is asked for so that a stream without a count still shows it is longer.
+  const std::uint64_t want = o.max_samples == 0 ? UINT64_MAX : std::uint64_t{o.max_samples} + 1;
   sf_count_t frames = 0;
-  for (;;) {
-    const sf_count_t got = sf_readf_float(f.get(), block.data(), kBlockFrames);
+  while (static_cast<std::uint64_t>(frames) < want) {
+    const auto ask = static_cast<sf_count_t>(std::min<std::uint64_t>(static_cast<std::uint64_t>(block_frames),
+                                                                     want - static_cast<std::uint64_t>(frames)));
+    const sf_count_t got = sf_readf_float(f.get(), block.data(), ask);
     if (got <= 0) break;
     frames += got;
     for (sf_count_t i = 0; i < got; ++i) s.samples.push_back(block[static_cast<std::size_t>(i) * chans + o.channel]);
   }
   if (s.samples.empty()) throw SignalError(path, "could not read samples: " + std::string(sf_strerror(f.get())));
+  if (over_limit(path, o, s.samples.size(), "holds more than " + std::to_string(o.max_samples) + " frames")) {
+    s.samples.resize(o.max_samples);
+    s.cut_at_limit = true;
+    return s;  // not read to its end: whether it is cut short is not known
+  }
   // Cut short: fewer frames decoded than the header counts (FLAC and most others; not for the
   // lossy streams, whose count may be an estimate), or - WAV, AIFF, where libsndfile shortens the
   // count to the file - a data chunk declared longer than the file.
-  const int major = info.format & SF_FORMAT_TYPEMASK;
-  const bool counted = major != SF_FORMAT_OGG && major != SF_FORMAT_MPEG && info.frames != SF_COUNT_MAX;
   s.truncated = (counted && frames < info.frames) || missing_data_bytes(path) > 0;
   return s;
 }
@@ -197,15 +229,27 @@ Signal read_csv(const std::string& path, const ReadOptions& o) {
                                   " (" + std::to_string(fields.size()) + " field(s))");
     }
     seen_data = true;
+    if (over_limit(path, o, s.samples.size() + 1, "holds more than " + std::to_string(o.max_samples) + " rows")) {
+      s.cut_at_limit = true;
+      break;
+    }
     s.samples.push_back(static_cast<float>(x));
   }
   if (s.samples.empty()) throw SignalError(path, "holds no samples");
   return s;
 }
 
-Signal read_raw_f32(const std::string& path, const ReadOptions&) {
+Signal read_raw_f32(const std::string& path, const ReadOptions& o) {
+  // Raw data has no header: its length is the file's size, which only a regular file has (a
+  // FIFO or /dev/zero made file_size throw a bare "filesystem error"; opening a FIFO blocks).
+  std::error_code ec;
+  const auto type = std::filesystem::status(path, ec).type();
+  if (type != std::filesystem::file_type::regular && type != std::filesystem::file_type::directory &&
+      type != std::filesystem::file_type::not_found)
+    throw SignalError(path, "is not a regular file: raw float32 data is read by the file's size");
   require_readable(path);
-  const auto bytes = std::filesystem::file_size(path);
+  const auto bytes = std::filesystem::file_size(path, ec);
+  if (ec) throw SignalError(path, "cannot get its size: " + ec.message());
   if (bytes == 0) throw SignalError(path, "holds no samples");
   if (bytes < sizeof(float))
     throw SignalError(path, "size " + std::to_string(bytes) + " bytes is less than one float32 sample");
@@ -215,7 +259,13 @@ Signal read_raw_f32(const std::string& path, const ReadOptions&) {
   // A size that is not a multiple of 4: a file cut short; the whole samples are read, the
   // trailing bytes dropped.
   s.truncated = bytes % sizeof(float) != 0;
-  s.samples.resize(bytes / sizeof(float));
+  std::size_t n = bytes / sizeof(float);
+  if (over_limit(path, o, n, "holds " + std::to_string(n) + " float32 samples")) {
+    n = o.max_samples;
+    s.cut_at_limit = true;
+    s.truncated = false;  // the end was not read
+  }
+  s.samples.resize(n);
   std::ifstream in(path, std::ios::binary);
   in.read(reinterpret_cast<char*>(s.samples.data()),
           static_cast<std::streamsize>(s.samples.size() * sizeof(float)));

@@ -35,12 +35,28 @@ const char* to_string(Format f) noexcept;
 // "wav", "sndfile", "csv", "mat", "raw", "f32", "auto"; throws std::invalid_argument otherwise.
 Format parse_format(const std::string& name);
 
+// What a reader does with a signal longer than ReadOptions::max_samples.
+enum class OverLimit {
+  refuse,  // throw SignalError naming the length and the limit (nothing is read when a header says so)
+  cut,     // keep the first max_samples samples and set Signal::cut_at_limit
+};
+
 struct ReadOptions {
   Format format = Format::automatic;
   std::string variable;    // MAT variable (see above); empty: the default choice
   std::size_t channel = 0; // WAV channel / MAT matrix column
   std::size_t column = 0;  // CSV column
+  // The most samples (of the channel read) a reader holds; 0: no limit. A highly compressible
+  // file (FLAC, zlib-compressed .mat) can expand a few MB into GB, so callers that only need a
+  // bounded window say so here and the readers stop (or refuse) before allocating more: the
+  // header's frame count / the file size is checked first, and data is read in bounded blocks.
+  // A .mat variable is read whole by matio: in cut mode one of more than
+  // kMatWholeFactor x max_samples elements is refused all the same.
+  std::size_t max_samples = 0;
+  OverLimit over_limit = OverLimit::refuse;
 };
+
+inline constexpr std::size_t kMatWholeFactor = 16;
 
 struct Signal {
   std::vector<float> samples;
@@ -55,6 +71,8 @@ struct Signal {
   // read are cut (a cut signal variable throws instead: matio would return garbage for it).
   // `samples` holds what could be read, whole frames only. CSV has no header to check against.
   bool truncated = false;
+  // The file holds more than ReadOptions::max_samples and only that many were read (cut mode).
+  bool cut_at_limit = false;
 };
 
 class SignalError : public std::runtime_error {

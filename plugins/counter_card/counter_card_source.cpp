@@ -2,7 +2,10 @@
 // Counter-card source: reads the binary tick-count record stream of docs/counter-card-format.md
 // (io::CounterStreamDecoder) from
 //  * a character device or FIFO ("mode": "device"): opened non-blocking, poll()ed with the read
-//    timeout; records may straddle reads; a FIFO whose writer closes is reopened and counted; or
+//    timeout; records may straddle reads; a FIFO whose writer closes is reopened and counted
+//    (writer_closed); a character device or file that reads end-of-file (/dev/null, a card
+//    driver that went away) ends the source, counted as device_ended and logged: such a device
+//    polls readable forever, so treating it like a FIFO would reopen and re-read in a busy loop; or
 //  * a recorded count file ("mode": "file"): replayed in real time (paced by the counter's own
 //    time base, Σ ticks / f_counter) or as fast as possible, optionally looped.
 //
@@ -97,6 +100,7 @@ class CounterCardSource final : public source::Source {
     reopens_ = counters_.add("writer_closed", CounterSet::Kind::info);
     header_mismatch_ = counters_.add("header_mismatch", CounterSet::Kind::error);
     loops_ = counters_.add("replay_loops", CounterSet::Kind::info);
+    device_ended_ = counters_.add("device_ended", CounterSet::Kind::error);
     pending_.resize(8192);
     bytes_.resize(pending_.size() * io::kCounterRecordSize);
     seq_.assign(opt_.channels, {});
@@ -170,6 +174,8 @@ class CounterCardSource final : public source::Source {
     const int flags = O_RDONLY | O_CLOEXEC | (opt_.mode == Mode::device ? O_NONBLOCK : 0);
     fd_ = ::open(opt_.path.c_str(), flags);
     if (fd_ < 0) throw source::IoError("cannot open '" + opt_.path + "': " + std::strerror(errno));
+    struct stat st{};
+    is_fifo_ = ::fstat(fd_, &st) == 0 && S_ISFIFO(st.st_mode);
   }
   void close_fd() noexcept {
     if (fd_ >= 0) ::close(fd_);
@@ -211,9 +217,12 @@ class CounterCardSource final : public source::Source {
           return;
         }
         eof_ = true;
-      } else {  // FIFO without writer: wait for the next one
+      } else if (is_fifo_) {  // FIFO without writer: wait for the next one
         counters_.bump(reopens_);
         open_fd();
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));  // bounds the reopen rate
+      } else {
+        end_device();
       }
       return;
     }
@@ -232,6 +241,15 @@ class CounterCardSource final : public source::Source {
     const auto& st = decoder_.stats();
     counters_.set(bad_records_, st.bad_records);
     counters_.set(skipped_bytes_, st.skipped_bytes);
+  }
+
+  // End-of-file from a device that is not a FIFO: no writer will come back, so the source ends.
+  void end_device() {
+    eof_ = true;
+    counters_.bump(device_ended_);
+    host_.log(TORSION_LOG_ERROR, "counter_card: '" + opt_.path +
+                                     "' reads end-of-file (a device that delivers no data, e.g. /dev/null, or a "
+                                     "driver that went away): the source has ended");
   }
 
   void on_record(const io::CounterRecord& rec) noexcept {
@@ -276,7 +294,7 @@ class CounterCardSource final : public source::Source {
   std::vector<source::ChannelInfo> channels_;
   CounterSet counters_;
   std::size_t bad_records_ = 0, skipped_bytes_ = 0, seq_lost_ = 0, wrong_channel_ = 0, wrong_kind_ = 0, reopens_ = 0,
-              header_mismatch_ = 0, loops_ = 0;
+              header_mismatch_ = 0, loops_ = 0, device_ended_ = 0;
   int fd_ = -1;
   io::CounterStreamDecoder decoder_{true};
   bool header_checked_ = false;
@@ -284,6 +302,7 @@ class CounterCardSource final : public source::Source {
   std::vector<std::uint8_t> bytes_;
   std::size_t head_ = 0, tail_ = 0;
   bool eof_ = false;
+  bool is_fifo_ = false;
   std::vector<Seq> seq_;
   std::vector<Time> time_;
   Clock::time_point t0_;

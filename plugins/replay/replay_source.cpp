@@ -10,8 +10,12 @@
 //     "variable": "", "channel": 0, "column": 0,   // as torsion-analyze (signal::ReadOptions)
 //     "sample_rate_hz": 0,       // > 0 overrides file and sidecar (signal::reconcile_sample_rate)
 //     "replay": "realtime",      // realtime | fast
-//     "loop": false }            // start again at the end (sequence and time continue)
-// The whole file is read at create(); read() copies from memory (no allocation, no I/O).
+//     "loop": false,             // start again at the end (sequence and time continue)
+//     "max_samples": 33554432 }  // a longer file is refused (see below); [1, 2^30]
+// The whole file is read at create(); read() copies from memory (no allocation, no I/O). Because
+// it is held whole, its length is bounded: a highly compressible FLAC of a few MB would otherwise
+// expand to GB at start-up. The default 2^25 samples (128 MB; 11 min at 50 kHz) is checked against
+// the file's header before anything is decoded.
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
@@ -25,6 +29,7 @@ namespace torsion::plugins::replay {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+constexpr std::size_t kDefaultMaxSamples = std::size_t{1} << 25;
 enum class Replay { realtime, fast };
 
 class ReplaySource final : public source::Source {
@@ -42,6 +47,8 @@ class ReplaySource final : public source::Source {
     r.optional("sample_rate_hz", rate_override, config::Range::non_negative());
     r.optional_enum("replay", replay_, {{"realtime", Replay::realtime}, {"fast", Replay::fast}});
     r.optional("loop", loop_);
+    ro.max_samples = kDefaultMaxSamples;
+    r.optional("max_samples", ro.max_samples, config::Range::closed(1, 1u << 30));
     r.finish();
     if (!r.problems().empty()) return;
     try {
@@ -57,7 +64,7 @@ class ReplaySource final : public source::Source {
       try {
         sidecar_hz = signal::load_signal_meta(meta).sample_rate_hz;
       } catch (const config::ConfigError& e) {
-        for (const auto& p : e.problems()) r.report("meta", e.source() + ": " + p.pointer + ": " + p.message);
+        for (const auto& p : e.problems()) r.report("meta", config::describe(e.source(), p));
         return;
       }
     }

@@ -46,7 +46,7 @@ class SimulatorSource final : public source::Source {
     try {
       g = resolve_gearbox(opt_, host.data_dir());
     } catch (const config::ConfigError& e) {
-      for (const auto& p : e.problems()) r.report("gearbox", e.source() + ": " + p.pointer + ": " + p.message);
+      for (const auto& p : e.problems()) r.report("gearbox", config::describe(e.source(), p));
       return;
     }
     if (!check_faults(opt_, g, r)) return;

@@ -10,3 +10,7 @@ add_dependencies(test_diag_analyze_cli torsion-analyze)
 target_compile_definitions(test_diag_analyze_cli PRIVATE TORSION_ANALYZE_EXE="$<TARGET_FILE:torsion-analyze>")
 torsion_add_gtest(test_diag_gearbox_cases SOURCES test_gearbox_cases.cpp LIBS torsion::diag torsion::encoder TIMEOUT 900)
 torsion_add_gtest(test_diag_operating_states SOURCES test_operating_states.cpp LIBS torsion::diag)
+# torsion-analyze's peak memory on a compressible FLAC, and a FIFO as the signal (issue 13).
+torsion_add_gtest(test_diag_analyze_resources SOURCES test_analyze_resources.cpp LIBS PkgConfig::SNDFILE TIMEOUT 300)
+add_dependencies(test_diag_analyze_resources torsion-analyze)
+target_compile_definitions(test_diag_analyze_resources PRIVATE TORSION_ANALYZE_EXE="$<TARGET_FILE:torsion-analyze>")

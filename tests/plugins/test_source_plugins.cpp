@@ -4,6 +4,7 @@
 
 #include <fcntl.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -151,6 +152,24 @@ TEST(SimulatorPlugin, BadOptionsAreReportedWithPointers) {
   }
 }
 
+// Issue 13, item 6: a gearbox file that cannot be opened was reported as "gb.json: : cannot open"
+// (the document-level problem's empty pointer printed as a path component).
+TEST(SimulatorPlugin, UnopenableGearboxFileIsNamedWithoutAnEmptyComponent) {
+  const std::string gb = (temp_dir("gb") / "gb.json").string();  // does not exist
+  try {
+    (void)make("simulator", {{"gearbox", gb}});
+    FAIL() << "a missing gearbox file was accepted";
+  } catch (const PluginError& e) {
+    ASSERT_EQ(e.problems().size(), 1U) << e.what();
+    const std::string m = e.problems()[0].message;
+    EXPECT_EQ(e.problems()[0].pointer, "/sources/0/options/gearbox");
+    EXPECT_EQ(m.find(": : "), std::string::npos) << m;
+    EXPECT_NE(m.find(gb + ": cannot open file '" + gb + "': No such file or directory"), std::string::npos) << m;
+    EXPECT_EQ(std::string(e.what()).find(": : "), std::string::npos) << e.what();
+  }
+  fs::remove_all(fs::path(gb).parent_path());
+}
+
 // ---- counter card ----
 
 namespace {
@@ -242,6 +261,31 @@ TEST(CounterCardPlugin, ReplaysACountFileFastAndInRealTime) {
   fs::remove_all(dir);
 }
 
+// A character device that reads end-of-file forever (/dev/null polls readable and read() returns
+// 0): the source ends and says so, instead of re-reading it in a busy loop that took a whole core.
+TEST(CounterCardPlugin, DeviceAtEndOfFileEndsInsteadOfSpinning) {
+  SourceInstance s = make("counter_card", {{"path", "/dev/null"}, {"mode", "device"}});
+  ASSERT_EQ(s.start(), TORSION_SOURCE_OK);
+  timespec cpu0{}, cpu1{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu0);
+  std::int32_t rc = 0;
+  const auto v = read_n(s, 1, 1s, &rc);
+  // Reads after the end keep answering end-of-stream at once.
+  for (int i = 0; i < 50; ++i) {
+    std::size_t n = 0;
+    torsion_sample buf[4];
+    EXPECT_EQ(s.read(buf, 4, n, 20), TORSION_SOURCE_END_OF_STREAM);
+  }
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu1);
+  const double cpu_s = static_cast<double>(cpu1.tv_sec - cpu0.tv_sec) + 1e-9 * static_cast<double>(cpu1.tv_nsec - cpu0.tv_nsec);
+  EXPECT_TRUE(v.empty());
+  EXPECT_EQ(rc, TORSION_SOURCE_END_OF_STREAM);
+  EXPECT_LT(cpu_s, 0.1) << "reading /dev/null for up to 2 s of timeouts took this much CPU";
+  EXPECT_EQ(counter(s, "device_ended"), 1U);
+  EXPECT_EQ(counter(s, "writer_closed"), 0U);
+  EXPECT_EQ(s.stop(), TORSION_SOURCE_OK);
+}
+
 // ---- replay ----
 
 TEST(ReplayPlugin, PlaysACsvWithItsSidecar) {
@@ -277,6 +321,15 @@ TEST(ReplayPlugin, PlaysACsvWithItsSidecar) {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_NEAR(static_cast<double>(v.size()), 10000.0 * wall, 0.15 * 10000.0 * wall);
     for (std::size_t i = 1; i < v.size(); ++i) ASSERT_EQ(v[i].sequence, v[i - 1].sequence + 1);
+  }
+  // A file longer than max_samples is refused at create(), naming the length and the limit.
+  try {
+    (void)make("replay", {{"path", csv.string()}, {"max_samples", 1000}});
+    FAIL() << "a 2000-sample file was loaded under max_samples 1000";
+  } catch (const PluginError& e) {
+    ASSERT_FALSE(e.problems().empty());
+    EXPECT_EQ(e.problems()[0].pointer, "/sources/0/options/path") << e.what();
+    EXPECT_NE(e.problems()[0].message.find("more than the 1000 samples"), std::string::npos) << e.what();
   }
   fs::remove(dir / "rec.json");
   try {

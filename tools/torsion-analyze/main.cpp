@@ -249,6 +249,11 @@ Loaded load_window(const std::string& path, const Options& o, double sidecar_rat
   ro.variable = o.variable;
   ro.channel = o.channel;
   ro.column = o.column;
+  // Only offset + the window is analysed: the reader stops there instead of expanding a whole
+  // (possibly highly compressed) file into memory first.
+  const std::size_t span = window > 0 ? std::min(window, kMaxWholeWindow) : kMaxWholeWindow;
+  ro.max_samples = o.offset > SIZE_MAX - span ? SIZE_MAX : o.offset + span;
+  ro.over_limit = signal::OverLimit::cut;
   Loaded l;
   l.sig = signal::read_signal(path, ro);
   l.rate = signal::reconcile_sample_rate(path, l.sig.sample_rate_hz, sidecar_rate, o.cli_rate);
@@ -423,6 +428,15 @@ int run(int argc, char** argv) {
   return 0;
 }
 
+// "<path>: <operation>: <reason>" from libstdc++'s "filesystem error: <operation>: <reason> [<path>]".
+std::string filesystem_message(const std::filesystem::filesystem_error& e) {
+  std::string what = e.what();
+  const std::string prefix = "filesystem error: ";
+  if (what.rfind(prefix, 0) == 0) what.erase(0, prefix.size());
+  if (const auto bracket = what.find(" ["); bracket != std::string::npos) what.erase(bracket);
+  return e.path1().empty() ? what : e.path1().string() + ": " + what;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -442,6 +456,10 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const std::invalid_argument& e) {
     std::cerr << "torsion-analyze: " << e.what() << '\n';
+    return 2;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A path the user gave that the file system refused: not an internal error.
+    std::cerr << "torsion-analyze: " << filesystem_message(e) << '\n';
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "torsion-analyze: internal error: " << e.what() << '\n';

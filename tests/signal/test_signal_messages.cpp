@@ -1,0 +1,121 @@
+// SPDX-License-Identifier: Apache-2.0
+// Issue 13, item 6: bad signal files get a message that names the file and what is wrong in
+// words, not a library's internals ("Internal error : SF_INFO struct incomplete."), an empty
+// list ("variables: (none)") or a bare "filesystem error".
+#include <gtest/gtest.h>
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <matio.h>
+
+#include "signal/signal_reader.hpp"
+
+namespace fs = std::filesystem;
+using namespace torsion::signal;
+
+namespace {
+
+class SignalMessages : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("torsion-signal-messages-" + std::to_string(::getpid()) + "-" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  // The message read_signal throws for `p`, or "" when it reads.
+  static std::string error_of(const fs::path& p, ReadOptions o = {}) {
+    try {
+      (void)read_signal(p.string(), o);
+    } catch (const SignalError& e) {
+      return e.what();
+    }
+    return "";
+  }
+  fs::path dir_;
+};
+
+void put16(std::string& s, unsigned v) { s += static_cast<char>(v & 0xff), s += static_cast<char>(v >> 8 & 0xff); }
+void put32(std::string& s, std::uint32_t v) {
+  for (int i = 0; i < 4; ++i) s += static_cast<char>(v >> (8 * i) & 0xff);
+}
+
+// A 16-bit PCM mono WAV of 200 silent samples with the given header fields.
+std::string wav_bytes(std::uint32_t rate, unsigned channels) {
+  std::string fmt, body = "WAVE";
+  put16(fmt, 1), put16(fmt, channels), put32(fmt, rate), put32(fmt, rate * 2 * channels);
+  put16(fmt, 2 * channels), put16(fmt, 16);
+  body += "fmt ", put32(body, static_cast<std::uint32_t>(fmt.size())), body += fmt;
+  body += "data", put32(body, 400), body += std::string(400, '\0');
+  std::string out = "RIFF";
+  put32(out, static_cast<std::uint32_t>(body.size()));
+  return out + body;
+}
+
+TEST_F(SignalMessages, WavWithASampleRateOfZeroSaysSoInWords) {
+  const fs::path p = dir_ / "rate0.wav";
+  std::ofstream(p, std::ios::binary) << wav_bytes(0, 1);
+  const std::string e = error_of(p);
+  EXPECT_EQ(e.rfind(p.string() + ": ", 0), 0u) << e;
+  EXPECT_NE(e.find("its 'fmt ' chunk gives a sample rate of 0 Hz"), std::string::npos) << e;
+  // A sound header still reads (the check names only impossible values).
+  const fs::path good = dir_ / "good.wav";
+  std::ofstream(good, std::ios::binary) << wav_bytes(8000, 1);
+  EXPECT_EQ(error_of(good), "");
+}
+
+// A level-5 .mat whose only variable is damaged or cut: matio lists no variable at all.
+TEST_F(SignalMessages, CorruptMatNamesTheDamageNotAnEmptyList) {
+  const fs::path p = dir_ / "x.mat";
+  {
+    mat_t* mat = Mat_CreateVer(p.c_str(), nullptr, MAT_FT_MAT5);
+    ASSERT_NE(mat, nullptr);
+    std::vector<double> v(1000, 1.0);
+    size_t dims[2] = {v.size(), 1};
+    matvar_t* m = Mat_VarCreate("x", MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, v.data(), 0);
+    Mat_VarWrite(mat, m, MAT_COMPRESSION_NONE);
+    Mat_VarFree(m);
+    Mat_Close(mat);
+  }
+  std::string bytes;
+  {
+    std::ifstream in(p, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  ASSERT_GT(bytes.size(), 200u);
+  // Cut inside the variable: it ends before its declared size.
+  const fs::path cut = dir_ / "cut.mat";
+  std::ofstream(cut, std::ios::binary) << bytes.substr(0, 160);
+  const std::string ec = error_of(cut);
+  EXPECT_EQ(ec.find("(none)"), std::string::npos) << ec;
+  EXPECT_NE(ec.find(cut.string() + ": "), std::string::npos) << ec;
+  EXPECT_NE(ec.find("before its first variable does"), std::string::npos) << ec;
+  // The variable's matrix header overwritten: a whole element matio cannot decode.
+  std::string damaged = bytes;
+  for (std::size_t i = 136; i < 136 + 40; ++i) damaged[i] = '\xff';
+  const fs::path bad = dir_ / "bad.mat";
+  std::ofstream(bad, std::ios::binary) << damaged;
+  const std::string eb = error_of(bad);
+  EXPECT_EQ(eb.find("(none)"), std::string::npos) << eb;
+  EXPECT_NE(eb.find(bad.string() + ": "), std::string::npos) << eb;
+  EXPECT_NE(eb.find("damaged"), std::string::npos) << eb;
+}
+
+// Raw float32 is read by the file's size: a FIFO has none, and file_size's bare "filesystem
+// error" reached torsion-analyze's user as an internal error.
+TEST_F(SignalMessages, RawFromAFifoSaysItIsNotARegularFile) {
+  const fs::path p = dir_ / "x.f32";
+  ASSERT_EQ(::mkfifo(p.c_str(), 0600), 0);
+  const std::string e = error_of(p);
+  EXPECT_EQ(e.find("filesystem error"), std::string::npos) << e;
+  EXPECT_NE(e.find(p.string() + ": is not a regular file"), std::string::npos) << e;
+}
+
+}  // namespace
