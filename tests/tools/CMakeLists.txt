@@ -12,3 +12,9 @@ torsion_add_gtest(test_tools_sim_schedule SOURCES test_sim_schedule.cpp LIBS nlo
                   TIMEOUT 300)
 add_dependencies(test_tools_sim_schedule torsion-sim)
 target_compile_definitions(test_tools_sim_schedule PRIVATE TORSION_SIM_EXE="$<TARGET_FILE:torsion-sim>")
+
+# torsion-sim's free-space check and clean stop on SIGINT/SIGTERM (issue 13, item 5c).
+torsion_add_gtest(test_tools_sim_guards SOURCES test_sim_guards.cpp LIBS torsion::signal nlohmann_json::nlohmann_json
+                  LABELS tools TIMEOUT 300)
+add_dependencies(test_tools_sim_guards torsion-sim)
+target_compile_definitions(test_tools_sim_guards PRIVATE TORSION_SIM_EXE="$<TARGET_FILE:torsion-sim>")

@@ -2,7 +2,10 @@
 // torsion-sim: run the virtual gearbox (libcore/model) from the shell.
 //   torsion-sim --fault inner --seconds 10 --out ias.wav [--seed N] [--json]
 //   torsion-sim --faults schedule.json --seconds 120 --out ias.wav   (faults that appear and grow)
-// Exit codes: 0 success, 1 run-time failure, 2 bad arguments or configuration.
+// Exit codes: 0 success, 1 run-time failure, 2 bad arguments or configuration (also: --out would
+// not fit in the free space of its file system); 128 + the signal (130, 143) when SIGINT/SIGTERM
+// cut the run short: the samples written so far are kept in a properly closed file, and the
+// sidecar's note and "interrupted_comment" say how much of the asked-for run it holds.
 
 #include <unistd.h>
 
@@ -22,6 +25,7 @@
 #include "model/gearbox_config.hpp"
 #include "model/gearbox_simulator.hpp"
 #include "sim_faults.hpp"
+#include "sim_guard.hpp"
 #include "sim_output.hpp"
 #include "sim_run.hpp"
 
@@ -192,9 +196,14 @@ void write_sidecar(const Args& a, const model::GearboxConfig& cfg, const sim::Ru
   note += "; seed " + std::to_string(a.seed) + "; measurement noise " +
           (a.noise_rad_s > 0 ? std::to_string(a.noise_rad_s) + " rad/s rms" : std::string("none (the model's exact IAS)")) +
           "; t = 0 is the first sample; shaft_speed_hz is f_o^c";
+  if (r.interrupted) note = "INTERRUPTED (cut short, see interrupted_comment); " + note;
   auto meta = sim::sidecar(std::filesystem::path(a.out).filename().string(), cfg.simulation.output_rate_hz, cfg,
                            r.frequencies, note);
   meta["fault_schedule_comment"] = sim::fault_schedule_comment(cfg.faults);
+  if (r.interrupted)
+    meta["interrupted_comment"] = "stopped by signal " + std::to_string(sim::stop_signal()) + " after " +
+                                  std::to_string(r.simulated_s) + " s of the " + std::to_string(a.seconds) +
+                                  " s asked for: the file holds the " + std::to_string(r.samples) + " samples written";
   const std::string sp = sim::sidecar_path(a.out);
   std::FILE* f = std::fopen(sp.c_str(), "w");
   if (f == nullptr) throw std::runtime_error("cannot write '" + sp + "'");
@@ -214,6 +223,12 @@ int run_once(const Args& a, const model::GearboxConfig& cfg, bool tty) {
   o.edge_jitter_s = a.edge_jitter_ns * 1e-9;
   o.measurement_noise_rad_s = a.noise_rad_s;
   o.progress = tty;
+  o.stop = &sim::stop_flag();
+  if (!a.out.empty()) {
+    const auto samples = static_cast<std::uint64_t>(std::llround(a.seconds * cfg.simulation.output_rate_hz));
+    sim::require_free_space("--out", a.out, sim::estimated_signal_bytes(a.out, samples));
+  }
+  sim::install_stop_handlers();
   const auto r = sim::run_simulation(cfg, o);
   // A diverging model (e.g. an absurd mesh stiffness) writes inf/NaN: say so and fail. RK4 is
   // stable for omega h < 2.8, i.e. f h < 0.45; past it, or with a speed no float holds, the output
@@ -231,6 +246,11 @@ int run_once(const Args& a, const model::GearboxConfig& cfg, bool tty) {
                        "): check the gearbox's stiffnesses and masses; nothing was kept of the output");
   }
   if (!a.out.empty()) write_sidecar(a, cfg, r);
+  if (r.interrupted) {
+    std::fprintf(stderr, "torsion-sim: interrupted by signal %d after %.3f of %g s%s\n", sim::stop_signal(),
+                 r.simulated_s, a.seconds, a.out.empty() ? "" : "; the output is closed and its sidecar marked as cut short");
+    return 128 + sim::stop_signal();
+  }
   if (a.json) {
     auto j = summary_json(r);
     j["faults"] = model::fault_schedule_json(cfg.faults);

@@ -2,6 +2,7 @@
 #include "sim_run.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -45,6 +46,80 @@ class WhiteNoise {
 
 }  // namespace
 
+namespace {
+
+// Raw moments of the carrier IAS about the static speed (deviations are small: no cancellation).
+struct Moments {
+  double ref = 0, s1 = 0, s2 = 0, s3 = 0, s4 = 0, lo = 1e300, hi = -1e300;
+  void add(const std::vector<model::CarrierSample>& buf) {
+    for (const auto& x : buf) {
+      const double d = x.speed_rad_s - ref;
+      s1 += d;
+      s2 += d * d;
+      s3 += d * d * d;
+      s4 += d * d * d * d;
+      lo = std::min(lo, x.speed_rad_s);
+      hi = std::max(hi, x.speed_rad_s);
+    }
+  }
+  void finish(std::uint64_t total, RunSummary& r) const {
+    if (total == 0) return;
+    const double n = static_cast<double>(total);
+    const double m = s1 / n;
+    const double c2 = s2 / n - m * m;
+    const double c4 = s4 / n - 4 * m * s3 / n + 6 * m * m * s2 / n - 3 * m * m * m * m;
+    r.mean_carrier_speed_rad_s = ref + m;
+    r.rms_deviation_rad_s = std::sqrt(std::max(c2, 0.0));
+    r.kurtosis_raw = c2 > 0 ? c4 / (c2 * c2) : 0;
+    r.peak_to_peak_rad_s = hi - lo;
+  }
+};
+
+// The --edges file and the virtual encoder feeding it.
+struct EdgeOutput {
+  std::FILE* file = nullptr;
+  std::unique_ptr<encoder::VirtualEncoder> enc;
+  std::string path;
+
+  EdgeOutput(const RunOptions& o, double nominal_shaft_hz) : path(o.edges) {
+    if (path.empty()) return;
+    encoder::EncoderConfig ec;
+    ec.lines_per_rev = o.encoder_lines;
+    ec.counter_clock_hz = o.counter_clock_hz;
+    ec.edge_jitter_s = o.edge_jitter_s;
+    ec.edge_jitter_seed = o.seed;
+    ec.nominal_shaft_hz = nominal_shaft_hz;
+    if (auto warn = encoder::check_counter_clock(ec)) std::fprintf(stderr, "torsion-sim: warning: %s\n", warn->c_str());
+    enc = std::make_unique<encoder::VirtualEncoder>(ec);
+    file = std::fopen(path.c_str(), "w");
+    if (file == nullptr) throw std::runtime_error("cannot write '" + path + "'");
+    std::fprintf(file, "# lines_per_rev=%u counter_clock_hz=%.0f\nedge_index,line,latch,ticks\n", o.encoder_lines,
+                 o.counter_clock_hz);
+  }
+  ~EdgeOutput() {
+    if (file != nullptr) std::fclose(file);
+  }
+  EdgeOutput(const EdgeOutput&) = delete;
+  EdgeOutput& operator=(const EdgeOutput&) = delete;
+  void push(const std::vector<model::CarrierSample>& buf) {
+    if (!enc) return;
+    for (const auto& x : buf)
+      enc->push(encoder::CarrierState{x.t_s, x.angle_rad, x.speed_rad_s}, [&](const encoder::EncoderEdge& e) {
+        std::fprintf(file, "%llu,%u,%u,%u\n", static_cast<unsigned long long>(e.edge_index), e.line, e.latch, e.ticks);
+      });
+  }
+  void close() {
+    if (file == nullptr) return;
+    const int rc = std::fclose(file);
+    file = nullptr;
+    if (rc != 0) throw std::runtime_error("write failed on '" + path + "'");
+  }
+};
+
+bool stop_requested(const RunOptions& o) { return o.stop != nullptr && o.stop->load(std::memory_order_relaxed); }
+
+}  // namespace
+
 RunSummary run_simulation(const model::GearboxConfig& config, const RunOptions& o) {
   model::GearboxSimulator sim(config, o.seed);
   RunSummary r;
@@ -56,46 +131,27 @@ RunSummary run_simulation(const model::GearboxConfig& config, const RunOptions& 
 
   std::unique_ptr<IasWriter> writer;
   if (!o.out.empty()) writer = std::make_unique<IasWriter>(o.out, fs);
-  std::FILE* edges = nullptr;
-  std::unique_ptr<encoder::VirtualEncoder> enc;
-  if (!o.edges.empty()) {
-    encoder::EncoderConfig ec;
-    ec.lines_per_rev = o.encoder_lines;
-    ec.counter_clock_hz = o.counter_clock_hz;
-    ec.edge_jitter_s = o.edge_jitter_s;
-    ec.edge_jitter_seed = o.seed;
-    ec.nominal_shaft_hz = sim.stats().static_speed_rad_s / (2 * std::numbers::pi);
-    if (auto warn = encoder::check_counter_clock(ec)) std::fprintf(stderr, "torsion-sim: warning: %s\n", warn->c_str());
-    enc = std::make_unique<encoder::VirtualEncoder>(ec);
-    edges = std::fopen(o.edges.c_str(), "w");
-    if (edges == nullptr) throw std::runtime_error("cannot write '" + o.edges + "'");
-    std::fprintf(edges, "# lines_per_rev=%u counter_clock_hz=%.0f\nedge_index,line,latch,ticks\n", o.encoder_lines,
-                 o.counter_clock_hz);
-  }
+  EdgeOutput edges(o, sim.stats().static_speed_rad_s / (2 * std::numbers::pi));
   WhiteNoise noise(o.measurement_noise_rad_s, o.seed);
   std::vector<model::CarrierSample> measured;  // what is written when there is measurement noise
-
-  // Moments about the static speed (deviations are small: no cancellation).
-  const double ref = sim.stats().static_speed_rad_s;
-  double s1 = 0, s2 = 0, s3 = 0, s4 = 0, lo = 1e300, hi = -1e300;
+  Moments moments;
+  moments.ref = sim.stats().static_speed_rad_s;
   const std::uint64_t rhs0 = sim.stats().rhs_evals;
   std::vector<model::CarrierSample> buf(std::min<std::uint64_t>(4000, std::max<std::uint64_t>(total, 1)));
   const auto t0 = std::chrono::steady_clock::now();
   std::uint64_t done = 0;
   auto last_draw = t0;
+  // A stop request (SIGINT/SIGTERM) ends the run between blocks: what was written is closed
+  // properly below (a valid WAV header) and the caller marks the sidecar as interrupted.
   while (done < total) {
+    if (stop_requested(o)) {
+      r.interrupted = true;
+      break;
+    }
     const auto n = static_cast<std::size_t>(std::min<std::uint64_t>(buf.size(), total - done));
     buf.resize(n);
     sim.produce(buf);
-    for (const auto& x : buf) {
-      const double d = x.speed_rad_s - ref;
-      s1 += d;
-      s2 += d * d;
-      s3 += d * d * d;
-      s4 += d * d * d * d;
-      lo = std::min(lo, x.speed_rad_s);
-      hi = std::max(hi, x.speed_rad_s);
-    }
+    moments.add(buf);
     if (writer && o.measurement_noise_rad_s > 0) {
       measured = buf;
       for (auto& x : measured) x.speed_rad_s += noise.next();
@@ -103,41 +159,24 @@ RunSummary run_simulation(const model::GearboxConfig& config, const RunOptions& 
     } else if (writer) {
       writer->write(buf);
     }
-    if (enc) {
-      for (const auto& x : buf) {
-        enc->push(encoder::CarrierState{x.t_s, x.angle_rad, x.speed_rad_s}, [&](const encoder::EncoderEdge& e) {
-          std::fprintf(edges, "%llu,%u,%u,%u\n", static_cast<unsigned long long>(e.edge_index), e.line, e.latch, e.ticks);
-        });
-      }
-      r.edges = enc->edges();
-    }
+    edges.push(buf);
     done += n;
     const auto now = std::chrono::steady_clock::now();
     if (o.progress && (now - last_draw > std::chrono::milliseconds(200) || done == total)) {
-      draw_progress(o.label, static_cast<double>(done) / fs, o.seconds,
-                    std::chrono::duration<double>(now - t0).count());
+      draw_progress(o.label, static_cast<double>(done) / fs, o.seconds, std::chrono::duration<double>(now - t0).count());
       last_draw = now;
     }
   }
   if (o.progress) std::fprintf(stderr, "\n");
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (writer) writer->close();
-  if (edges != nullptr && std::fclose(edges) != 0) throw std::runtime_error("write failed on '" + o.edges + "'");
-  r.samples = total;
-  r.simulated_s = static_cast<double>(total) / fs;
+  if (edges.enc) r.edges = edges.enc->edges();
+  edges.close();
+  r.samples = done;
+  r.simulated_s = static_cast<double>(done) / fs;
   r.realtime_factor = r.wall_s > 0 ? r.simulated_s / r.wall_s : 0;
-  r.rhs_evals_per_sim_s =
-      r.simulated_s > 0 ? static_cast<double>(sim.stats().rhs_evals - rhs0) / r.simulated_s : 0;
-  if (total > 0) {
-    const double n = static_cast<double>(total);
-    const double m = s1 / n;
-    const double c2 = s2 / n - m * m;
-    const double c4 = s4 / n - 4 * m * s3 / n + 6 * m * m * s2 / n - 3 * m * m * m * m;
-    r.mean_carrier_speed_rad_s = ref + m;
-    r.rms_deviation_rad_s = std::sqrt(std::max(c2, 0.0));
-    r.kurtosis_raw = c2 > 0 ? c4 / (c2 * c2) : 0;
-    r.peak_to_peak_rad_s = hi - lo;
-  }
+  r.rhs_evals_per_sim_s = r.simulated_s > 0 ? static_cast<double>(sim.stats().rhs_evals - rhs0) / r.simulated_s : 0;
+  moments.finish(done, r);
   r.frequencies = model::planetary_frequencies(config.teeth, config.bearing.geometry,
                                                r.mean_carrier_speed_rad_s / (2 * std::numbers::pi));
   return r;

@@ -2,6 +2,7 @@
 #pragma once
 // One torsion-sim run: stream the virtual gearbox into the requested files and measure it.
 
+#include <atomic>
 #include <cstdint>
 #include <string>
 
@@ -20,6 +21,9 @@ struct RunOptions {
   double measurement_noise_rad_s = 0.0; // --out: white noise added to the written IAS (seeded by seed)
   bool progress = false;     // progress bar on stderr
   std::string label;         // shown beside the progress bar
+  // Checked between blocks of samples: when it turns true the run ends early, the files closed
+  // properly (RunSummary::interrupted, samples = what was written).
+  const std::atomic<bool>* stop = nullptr;
 };
 
 struct RunSummary {
@@ -34,7 +38,8 @@ struct RunSummary {
   double kurtosis_raw = 0;       // of the raw carrier IAS (the model's, before measurement noise)
   double rms_deviation_rad_s = 0;
   double peak_to_peak_rad_s = 0;
-  std::uint64_t samples = 0;
+  std::uint64_t samples = 0;     // written (fewer than asked for when interrupted)
+  bool interrupted = false;      // RunOptions::stop ended the run early
   std::uint64_t edges = 0;
   model::PlanetaryFrequencies frequencies;  // at the measured mean speed
 };
