@@ -1,6 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 // torsion-sub as a process: JSON lines on a pipe, --count, --timeout (exit 3), --channel, bad input.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/ioctl.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -164,6 +168,57 @@ TEST(TorsionSub, BadArgumentsExitTwo) {
   }
   EXPECT_EQ(run_sub(config, "--network /no/such/profile.xml").exit_code, 2);
   EXPECT_EQ(run_sub(config, "--config /no/such/torsiond.json").exit_code, 2);
+}
+
+// Issue 13, item 5d: torsion-sub blocked writing to a full pipe that nobody reads ignored
+// SIGTERM (glibc's signal() restarts the write). It must stop within a second.
+TEST(TorsionSub, SigtermWhileStdoutIsFullExitsPromptly) {
+  auto config = dds::test::unique_config();
+  config.domain_id = 213;  // no other test uses it (unique_config() draws from 100..199)
+  std::vector<std::string> channels;
+  for (int i = 0; i < 40; ++i) channels.push_back("ch" + std::to_string(i));
+  IndicatorSource source(config, channels, 3);
+  int fds[2];
+  ASSERT_EQ(::pipe2(fds, O_CLOEXEC), 0);
+  ASSERT_GT(::fcntl(fds[1], F_SETPIPE_SZ, 4096), 0);  // one page: a few lines fill it
+  const std::string domain = std::to_string(config.domain_id);
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::dup2(fds[1], STDOUT_FILENO);
+    const int null = ::open("/dev/null", O_WRONLY);
+    ::dup2(null, STDERR_FILENO);
+    ::execl(TORSION_SUB_EXE, TORSION_SUB_EXE, "--domain", domain.c_str(), "--partition", config.partition.c_str(),
+            "--json", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::close(fds[1]);
+  // Full: something arrived and nothing more for 500 ms, though 120 samples (~1 kB each) wait to
+  // be printed: torsion-sub is blocked on the pipe (in write() before the fix, in poll() after).
+  int queued = 0, before = -1;
+  const bool full = dds::test::eventually(
+      [&] {
+        if (::ioctl(fds[0], FIONREAD, &queued) != 0 || queued == 0) return false;
+        if (queued != before) {
+          before = queued;
+          std::this_thread::sleep_for(std::chrono::milliseconds(500));
+          return false;
+        }
+        return true;
+      },
+      std::chrono::seconds(20));
+  ASSERT_EQ(::kill(pid, SIGTERM), 0);
+  int status = 0;
+  const bool exited = dds::test::eventually([&] { return ::waitpid(pid, &status, WNOHANG) == pid; },
+                                            std::chrono::milliseconds(1000));
+  if (!exited) {
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, &status, 0);
+  }
+  ::close(fds[0]);
+  ASSERT_TRUE(full) << "torsion-sub never filled the pipe (" << queued << " bytes)";
+  EXPECT_TRUE(exited) << "torsion-sub ignored SIGTERM for 1 s while blocked on a full stdout";
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
 }
 
 }  // namespace

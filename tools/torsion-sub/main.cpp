@@ -14,7 +14,6 @@
 
 #include <atomic>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -28,6 +27,7 @@
 #include "daemon/dds/json_codec.hpp"
 #include "live_view.hpp"
 #include "stats.hpp"
+#include "stdout_writer.hpp"
 
 namespace {
 
@@ -39,7 +39,12 @@ constexpr int kExitUsage = 2;
 constexpr int kExitDds = 1;
 
 std::atomic<bool> g_stop{false};
-extern "C" void on_signal(int) { g_stop.store(true); }
+// The --stats summary is written after the stop (Ctrl-C is how a user ends a measurement), so
+// only a second signal gives up on writing it.
+std::atomic<bool> g_stop_again{false};
+extern "C" void on_signal(int) {
+  if (g_stop.exchange(true)) g_stop_again.store(true);
+}
 
 struct Options {
   std::string topic = "indicators";
@@ -112,14 +117,14 @@ int run(const dds::DdsConfig& config, const Options& opt) {
         stats.add(j);
       } else if (view) {
         view->add(j);
-      } else {
-        std::cout << j.dump() << '\n' << std::flush;
+      } else if (!torsion::tools::sub::write_all(STDOUT_FILENO, j.dump() + '\n', g_stop)) {
+        g_stop.store(true);  // stopped by a signal while stdout was full, or the reader went away
       }
     });
     if (rc < 0) throw dds::DdsError("dds_take", rc);
   }
   if (view) view->draw();
-  if (opt.stats) std::cout << stats.summary().dump() << '\n' << std::flush;
+  if (opt.stats) (void)torsion::tools::sub::write_all(STDOUT_FILENO, stats.summary().dump() + '\n', g_stop_again);
   const bool count_reached = opt.count != 0 && printed >= opt.count;
   if (count_reached || (opt.count == 0 && g_stop.load())) return 0;
   // Here the timeout expired (or a signal arrived before --count was reached).
@@ -194,9 +199,8 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
 
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
-  std::signal(SIGPIPE, on_signal);  // `torsion-sub | head` ends quietly
+  // SIGPIPE too: `torsion-sub | head` ends quietly.
+  torsion::tools::sub::install_stop_handlers(on_signal);
   try {
     if (opt.topic == "indicators") return run<dds::FaultIndicators>(config, opt);
     if (opt.topic == "spectra") return run<dds::OrderSpectrum>(config, opt);
