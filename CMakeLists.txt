@@ -24,7 +24,9 @@ include(TorsionWarnings)
 include(TorsionSanitizers)
 include(TorsionDependencies)
 
-# Where torsiond looks for source plugins when the config names no plugin_dir.
+# Where the plugins are installed (relative, so `cmake --install --prefix P` puts them under P);
+# torsiond looks for them there, relative to its own binary, when the config names no plugin_dir.
+set(TORSION_PLUGIN_INSTALL_RELDIR ${CMAKE_INSTALL_LIBDIR}/torsion/plugins)
 set(TORSION_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_FULL_LIBDIR}/torsion/plugins)
 # Plugins built in this tree land here so tests and the demo load them from the build.
 set(TORSION_PLUGIN_BUILD_DIR ${PROJECT_BINARY_DIR}/plugins/modules)

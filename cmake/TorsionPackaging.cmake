@@ -13,8 +13,15 @@
 # default. The paths compiled into torsiond and the unit come from CMAKE_INSTALL_PREFIX, so the
 # package is built for that same prefix: configure with -DCMAKE_INSTALL_PREFIX=/usr for a system
 # package (/usr/bin, /etc/torsion); the default /usr/local gives a coherent /usr/local package.
+# The install DESTINATION is relative (under whatever `cmake --install --prefix` says) except for
+# prefix /usr, whose sysconfdir is /etc, outside the prefix.
 set(TORSION_CONFIG_INSTALL_DIR ${CMAKE_INSTALL_FULL_SYSCONFDIR}/torsion)
-install(FILES ${PROJECT_SOURCE_DIR}/configs/torsiond.json DESTINATION ${TORSION_CONFIG_INSTALL_DIR})
+if(CMAKE_INSTALL_FULL_SYSCONFDIR STREQUAL "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_SYSCONFDIR}")
+  set(_config_destination ${CMAKE_INSTALL_SYSCONFDIR}/torsion)
+else()
+  set(_config_destination ${TORSION_CONFIG_INSTALL_DIR})
+endif()
+install(FILES ${PROJECT_SOURCE_DIR}/configs/torsiond.json DESTINATION ${_config_destination})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR} FILES_MATCHING PATTERN "*.md")
 
 set(CPACK_PACKAGE_NAME torsion)

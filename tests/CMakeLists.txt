@@ -24,6 +24,6 @@ function(torsion_add_gtest name)
     PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS "${T_LABELS}")
 endfunction()
 
-foreach(part config model encoder dsp diag io signal daemon history plugins dds interop tools systemd vcan fuzz)
+foreach(part config model encoder dsp diag io signal daemon history plugins dds interop tools systemd install vcan fuzz)
   add_subdirectory(${part})
 endforeach()

@@ -9,7 +9,13 @@ target_include_directories(torsiond_plugin_loader PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(torsiond_plugin_loader
   PUBLIC torsion_source torsion_config nlohmann_json::nlohmann_json
   PRIVATE spdlog::spdlog ${CMAKE_DL_LIBS} torsion_warnings)
+# The installed plugins and data as seen from the installed torsiond, so an install moved
+# elsewhere (`cmake --install --prefix P`, a relocated package) still finds its own.
+file(RELATIVE_PATH _bin_to_plugins ${CMAKE_INSTALL_FULL_BINDIR} ${TORSION_PLUGIN_INSTALL_DIR})
+file(RELATIVE_PATH _bin_to_data ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR}/torsion)
 target_compile_definitions(torsiond_plugin_loader PRIVATE
+  TORSION_PLUGIN_REL_TO_BIN="${_bin_to_plugins}"
+  TORSION_DATA_REL_TO_BIN="${_bin_to_data}"
   TORSION_PLUGIN_BUILD_DIR="${TORSION_PLUGIN_BUILD_DIR}"
   TORSION_PLUGIN_INSTALL_DIR="${TORSION_PLUGIN_INSTALL_DIR}"
   TORSION_BINARY_DIR="${PROJECT_BINARY_DIR}"

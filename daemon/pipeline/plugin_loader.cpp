@@ -30,9 +30,14 @@ namespace torsion::daemon::pipeline {
 namespace fs = std::filesystem;
 
 namespace {
+fs::path own_executable() {
+  std::error_code ec;
+  return fs::read_symlink("/proc/self/exe", ec);
+}
+
 bool running_from_build_tree() {
   std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  const fs::path exe = own_executable();
   const fs::path build = fs::weakly_canonical(fs::path(TORSION_BINARY_DIR), ec);
   if (!exe.empty() && !build.empty()) {
     const std::string e = exe.string();
@@ -41,13 +46,26 @@ bool running_from_build_tree() {
   }
   return false;
 }
+
+// `rel` from the running binary's folder when that folder exists (an install under another
+// prefix than the configured one), else the configured absolute path.
+std::string installed_dir(const char* rel, const char* configured) {
+  const fs::path exe = own_executable();
+  if (exe.empty()) return configured;
+  const fs::path dir = (exe.parent_path() / rel).lexically_normal();
+  std::error_code ec;
+  return fs::is_directory(dir, ec) ? dir.string() : std::string(configured);
+}
 }  // namespace
 
 std::string default_plugin_dir() {
-  return running_from_build_tree() ? TORSION_PLUGIN_BUILD_DIR : TORSION_PLUGIN_INSTALL_DIR;
+  return running_from_build_tree() ? TORSION_PLUGIN_BUILD_DIR
+                                   : installed_dir(TORSION_PLUGIN_REL_TO_BIN, TORSION_PLUGIN_INSTALL_DIR);
 }
 
-std::string default_data_dir() { return running_from_build_tree() ? TORSION_SOURCE_DIR : TORSION_DATA_INSTALL_DIR; }
+std::string default_data_dir() {
+  return running_from_build_tree() ? TORSION_SOURCE_DIR : installed_dir(TORSION_DATA_REL_TO_BIN, TORSION_DATA_INSTALL_DIR);
+}
 
 std::string plugin_path(const std::string& dir, const std::string& name) {
   return (fs::path(dir) / ("libtorsion-source-" + name + ".so")).string();
@@ -116,7 +134,7 @@ SourceInstance::SourceInstance(std::shared_ptr<PluginModule> module, const std::
   const std::int32_t rc = module_->api().create(json.c_str(), &host_, &handle_);
   if (rc != TORSION_SOURCE_OK || handle_ == nullptr) {
     std::string what = where + ": create failed: " + source::status_name(rc);
-    for (const auto& p : problems_) what += "\n  " + p.pointer + ": " + p.message;
+    for (const auto& p : problems_) what += "\n  " + (p.pointer.empty() ? p.message : p.pointer + ": " + p.message);
     if (handle_ != nullptr) module_->api().destroy(handle_);
     handle_ = nullptr;
     // Only E_CONFIG is about the options; any other failure is the plugin's (or the device's).
