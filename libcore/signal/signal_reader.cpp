@@ -140,9 +140,9 @@ namespace {
 // The refusal for a signal longer than ReadOptions::max_samples; `how_many` says what is known
 // ("declares 536870912 frames", "holds more than ...").
 SignalError over_limit_error(const std::string& path, const std::string& how_many, std::size_t limit) {
-  return SignalError(path, how_many + ", more than the " + std::to_string(limit) +
-                               " samples this reader is allowed to hold (a longer signal would need " +
-                               "that much memory before anything is analysed)");
+  return SignalError(path, how_many + ", over the limit of " + std::to_string(limit) +
+                               " samples (held in memory whole, a longer signal could need GB before "
+                               "anything is analysed)");
 }
 
 // Whether `n` samples are over the limit: throws in refuse mode, says so in cut mode.
@@ -190,7 +190,7 @@ Signal read_sndfile(const std::string& path, const ReadOptions& o) {
     for (sf_count_t i = 0; i < got; ++i) s.samples.push_back(block[static_cast<std::size_t>(i) * chans + o.channel]);
   }
   if (s.samples.empty()) throw SignalError(path, "could not read samples: " + std::string(sf_strerror(f.get())));
-  if (over_limit(path, o, s.samples.size(), "holds more than " + std::to_string(o.max_samples) + " frames")) {
+  if (over_limit(path, o, s.samples.size(), "has more than " + std::to_string(o.max_samples) + " frames")) {
     s.samples.resize(o.max_samples);
     s.cut_at_limit = true;
     return s;  // not read to its end: whether it is cut short is not known
@@ -229,7 +229,7 @@ Signal read_csv(const std::string& path, const ReadOptions& o) {
                                   " (" + std::to_string(fields.size()) + " field(s))");
     }
     seen_data = true;
-    if (over_limit(path, o, s.samples.size() + 1, "holds more than " + std::to_string(o.max_samples) + " rows")) {
+    if (over_limit(path, o, s.samples.size() + 1, "has more than " + std::to_string(o.max_samples) + " rows")) {
       s.cut_at_limit = true;
       break;
     }

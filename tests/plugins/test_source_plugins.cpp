@@ -329,7 +329,7 @@ TEST(ReplayPlugin, PlaysACsvWithItsSidecar) {
   } catch (const PluginError& e) {
     ASSERT_FALSE(e.problems().empty());
     EXPECT_EQ(e.problems()[0].pointer, "/sources/0/options/path") << e.what();
-    EXPECT_NE(e.problems()[0].message.find("more than the 1000 samples"), std::string::npos) << e.what();
+    EXPECT_NE(e.problems()[0].message.find("has more than 1000 rows, over the limit of 1000 samples"), std::string::npos) << e.what();
   }
   fs::remove(dir / "rec.json");
   try {
