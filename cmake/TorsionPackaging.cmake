@@ -26,7 +26,9 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR
 
 set(CPACK_PACKAGE_NAME torsion)
 set(CPACK_PACKAGE_VENDOR "torsion developers")
-set(CPACK_PACKAGE_CONTACT "torsion developers <torsion@localhost>")
+# lintian refuses a maintainer address at localhost (bogus-mail-host); example.org is reserved for
+# placeholders like this one.
+set(CPACK_PACKAGE_CONTACT "torsion developers <torsion@example.org>")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${PROJECT_DESCRIPTION}")
 set(CPACK_PACKAGE_DESCRIPTION "torsiond watches planetary gearboxes for planet-bearing faults through the \
 torsional vibration of the carrier arm and publishes fault indicators, spectra and alarms as DDS topics.")
@@ -39,6 +41,34 @@ set(CPACK_DEBIAN_PACKAGE_HOMEPAGE "https://localhost/torsion")
 # Runtime library dependencies come from dpkg-shlibdeps (dpkg-dev, part of build-essential).
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "systemd")
+# What lintian requires of any .deb (scripts/check-deb): stripped binaries (the build type keeps
+# debug info in the tree, not in the package), a copyright file and a changelog in the doc dir.
+set(CPACK_STRIP_FILES ON)
+set(_debdoc ${PROJECT_BINARY_DIR}/debian-doc)
+file(WRITE ${_debdoc}/copyright
+"Format: https://www.debian.org/doc/packaging-manuals/copyright-format/1.0/
+Upstream-Name: torsion
+
+Files: *
+Copyright: torsion developers
+License: Apache-2.0
+ On Debian systems, the full text of the Apache License, Version 2.0 is in
+ /usr/share/common-licenses/Apache-2.0.
+")
+string(TIMESTAMP _deb_date "%a, %d %b %Y 00:00:00 +0000" UTC)
+file(WRITE ${_debdoc}/changelog
+"torsion (${PROJECT_VERSION}) unstable; urgency=medium
+
+  * Built from the torsion source tree; see its git history for the changes.
+
+ -- ${CPACK_PACKAGE_CONTACT}  ${_deb_date}
+")
+# -n: no name or time stamp in the gzip header (reproducible); -9: lintian wants maximum compression.
+execute_process(COMMAND gzip -9nf ${_debdoc}/changelog RESULT_VARIABLE _gz)
+install(FILES ${_debdoc}/copyright DESTINATION ${CMAKE_INSTALL_DOCDIR})
+if(_gz EQUAL 0)
+  install(FILES ${_debdoc}/changelog.gz DESTINATION ${CMAKE_INSTALL_DOCDIR})
+endif()
 
 # Maintainer scripts: the config is a conffile (local edits survive upgrades); systemd is told about
 # the unit, which is not enabled or started by installing (the operator does, after editing it).
