@@ -71,28 +71,39 @@ class AnalyzeResources : public ::testing::Test {
 const std::vector<std::string> kMachine = {"--shaft-hz", "10", "--rolling-elements", "8", "--element-diameter-m",
                                            "0.01", "--pitch-diameter-m", "0.07"};
 
+// 65536 x `blocks_of_65536` frames of silence as 16-bit FLAC (FLAC codes a constant block in a few bytes).
+void write_silent_flac(const fs::path& p, int blocks_of_65536) {
+  SF_INFO info{};
+  info.samplerate = 48000;
+  info.channels = 1;
+  info.format = SF_FORMAT_FLAC | SF_FORMAT_PCM_16;
+  SNDFILE* f = sf_open(p.c_str(), SFM_WRITE, &info);
+  ASSERT_NE(f, nullptr) << sf_strerror(nullptr);
+  const std::vector<short> zeros(1 << 16, 0);
+  for (int i = 0; i < blocks_of_65536; ++i) sf_writef_short(f, zeros.data(), static_cast<sf_count_t>(zeros.size()));
+  sf_close(f);
+}
+
+// The same 65536-sample window of a 2^25-frame file (~100 kB of FLAC, 128 MB as float) and of a
+// 2^17-frame one: the long file may cost little more (a whole read cost it 128-256 MB more).
+// Compared with each other, not with a fixed figure, so a sanitizer build's overhead cancels.
 TEST_F(AnalyzeResources, LongCompressibleFlacCostsTheWindowNotTheFile) {
-  // 2^25 frames of silence: ~100 kB of FLAC, 128 MB as float samples.
-  const fs::path p = dir_ / "silence.flac";
-  {
-    SF_INFO info{};
-    info.samplerate = 48000;
-    info.channels = 1;
-    info.format = SF_FORMAT_FLAC | SF_FORMAT_PCM_16;
-    SNDFILE* f = sf_open(p.c_str(), SFM_WRITE, &info);
-    ASSERT_NE(f, nullptr) << sf_strerror(nullptr);
-    const std::vector<short> zeros(1 << 16, 0);
-    for (int i = 0; i < 512; ++i) sf_writef_short(f, zeros.data(), static_cast<sf_count_t>(zeros.size()));
-    sf_close(f);
+  const fs::path longer = dir_ / "long.flac", shorter = dir_ / "short.flac";
+  write_silent_flac(longer, 512);
+  write_silent_flac(shorter, 2);
+  ASSERT_LT(fs::file_size(longer), 2u << 20);
+  Outcome o[2];
+  const fs::path* files[2] = {&shorter, &longer};
+  for (int i = 0; i < 2; ++i) {
+    std::vector<std::string> args{files[i]->string(), "--window", "65536", "--json"};
+    args.insert(args.end(), kMachine.begin(), kMachine.end());
+    o[i] = run(args);
+    // Silence cannot be analysed (exit 2, "constant"): what matters is that it got there cheaply.
+    EXPECT_EQ(o[i].status, 2) << o[i].err;
+    EXPECT_NE(o[i].err.find("constant"), std::string::npos) << o[i].err;
   }
-  ASSERT_LT(fs::file_size(p), 2u << 20);
-  std::vector<std::string> args{p.string(), "--window", "65536", "--json"};
-  args.insert(args.end(), kMachine.begin(), kMachine.end());
-  const Outcome o = run(args);
-  // Silence cannot be analysed (exit 2, "constant"): what matters is that it got there cheaply.
-  EXPECT_EQ(o.status, 2) << o.err;
-  EXPECT_NE(o.err.find("constant"), std::string::npos) << o.err;
-  EXPECT_LT(o.maxrss_kb, 100 * 1024) << "peak RSS for a 65536-sample window of a 2^25-frame file";
+  EXPECT_LT(o[1].maxrss_kb, o[0].maxrss_kb + 32 * 1024)
+      << "peak RSS " << o[1].maxrss_kb << " kB for the long file, " << o[0].maxrss_kb << " kB for the short one";
 }
 
 TEST_F(AnalyzeResources, FifoAsARawSignalIsAClearUsageError) {

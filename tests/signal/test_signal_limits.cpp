@@ -87,8 +87,9 @@ TEST_F(SignalLimits, CompressibleFlacIsCutAtTheLimit) {
   EXPECT_FALSE(whole.cut_at_limit);
 }
 
-// The peak memory of a cut read of 2^25 frames (128 MB as float) stays near the limit's 256 kB:
-// measured as the growth of maxrss in a child process, so the test's own allocations do not count.
+// The peak memory of a cut read of 2^25 frames (128 MB as float; a whole read grows the vector to
+// 128-256 MB) stays near the limit's 256 kB: measured as the growth of maxrss in a child process,
+// so the test's own allocations do not count. 64 MB leaves room for a sanitizer's allocator.
 TEST_F(SignalLimits, CutReadOfALongFlacAllocatesBoundedMemory) {
   const fs::path p = silent_flac("long.flac", sf_count_t{1} << 25);
   ASSERT_LT(fs::file_size(p), 2u * 1024 * 1024);
@@ -105,12 +106,12 @@ TEST_F(SignalLimits, CutReadOfALongFlacAllocatesBoundedMemory) {
     }
     ::getrusage(RUSAGE_SELF, &after);
     const long grown_kb = after.ru_maxrss - before.ru_maxrss;
-    ::_exit(n == kLimit && grown_kb < 32 * 1024 ? 0 : 4);
+    ::_exit(n == kLimit && grown_kb < 64 * 1024 ? 0 : 4);
   }
   int status = 0;
   ASSERT_EQ(::waitpid(pid, &status, 0), pid);
   ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 0) << "3: the read threw; 4: wrong count or maxrss grew by 32 MB or more";
+  EXPECT_EQ(WEXITSTATUS(status), 0) << "3: the read threw; 4: wrong count or maxrss grew by 64 MB or more";
 }
 
 TEST_F(SignalLimits, RawAndCsvAreBoundedToo) {
