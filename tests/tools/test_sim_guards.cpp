@@ -83,6 +83,26 @@ TEST_F(SimGuards, OutputLargerThanTheFreeSpaceIsRefusedBeforeWriting) {
   EXPECT_LT(wall, 30.0);
 }
 
+// --edges is checked too, once the model's speed is known (edges = lines x revolutions), before
+// the file is opened.
+TEST_F(SimGuards, EdgeFileLargerThanTheFreeSpaceIsRefusedBeforeWriting) {
+  struct statvfs st{};
+  ASSERT_EQ(::statvfs(dir_.c_str(), &st), 0);
+  const double free_bytes = static_cast<double>(st.f_bavail) * static_cast<double>(st.f_frsize);
+  // 1e7 s x 1e6 lines x ~4 rev/s x ~30 bytes: about 1 EB.
+  if (free_bytes > 1e15) GTEST_SKIP() << "this file system has more than 1 PB free";
+  const fs::path edges = dir_ / "edges.csv";
+  const pid_t pid = spawn({"--seconds", "1e7", "--lines", "1000000", "--no-progress", "--edges", edges.string()});
+  ASSERT_GT(pid, 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  const std::string err = slurp(dir_ / "stderr");
+  ASSERT_TRUE(WIFEXITED(status)) << status;
+  EXPECT_EQ(WEXITSTATUS(status), 2) << err;
+  EXPECT_NE(err.find("--edges '" + edges.string() + "' would need about"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(edges));
+}
+
 // A long run stopped by `sig` keeps what it wrote, readable, with a sidecar saying so.
 void expect_clean_stop(pid_t pid, const fs::path& out, int sig) {
   ASSERT_GT(pid, 0);

@@ -26,6 +26,12 @@ std::uint64_t estimated_signal_bytes(const std::string& path, std::uint64_t samp
   return output_format(path) == OutputFormat::wav ? kWavHeader + 4 * samples : kCsvRow * samples;
 }
 
+std::uint64_t estimated_edge_bytes(double edges) {
+  constexpr double kRow = 30;  // a 12-digit index, line, 10-digit latch, ticks
+  const double bytes = edges * kRow;
+  return bytes >= 1.8e19 ? UINT64_MAX : static_cast<std::uint64_t>(bytes);
+}
+
 std::string human_bytes(std::uint64_t bytes) {
   const char* units[] = {"bytes", "kB", "MB", "GB", "TB", "PB"};
   double v = static_cast<double>(bytes);

@@ -13,6 +13,9 @@ namespace torsion::sim {
 // or CSV (one "t,speed" row of at most ~34 bytes with torsion-sim's formats).
 std::uint64_t estimated_signal_bytes(const std::string& path, std::uint64_t samples);
 
+// Bytes an --edges CSV of `edges` rows takes ("index,line,latch,ticks", ~30 bytes a row).
+std::uint64_t estimated_edge_bytes(double edges);
+
 // Throws std::invalid_argument (exit 2) when `bytes` exceed the free space (statvfs, as an
 // unprivileged user may use it) of the file system `path` would be written to, naming the
 // option, the size needed and the space free.

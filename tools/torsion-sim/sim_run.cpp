@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "encoder/virtual_encoder.hpp"
+#include "sim_guard.hpp"
 #include "sim_output.hpp"
 
 namespace torsion::sim {
@@ -116,6 +117,14 @@ struct EdgeOutput {
   }
 };
 
+// --edges's size needs the solved speed (edges = lines x revolutions), so it is checked here,
+// after the model's start-up and before the file is opened; --out is checked before the start-up.
+void require_edge_space(const RunOptions& o, double shaft_hz) {
+  if (o.edges.empty()) return;
+  const double edges = o.seconds * o.encoder_lines * shaft_hz;
+  require_free_space("--edges", o.edges, estimated_edge_bytes(edges));
+}
+
 bool stop_requested(const RunOptions& o) { return o.stop != nullptr && o.stop->load(std::memory_order_relaxed); }
 
 }  // namespace
@@ -129,9 +138,11 @@ RunSummary run_simulation(const model::GearboxConfig& config, const RunOptions& 
   const double fs = sim.sample_rate_hz();
   const auto total = static_cast<std::uint64_t>(std::llround(o.seconds * fs));
 
+  const double shaft_hz = sim.stats().static_speed_rad_s / (2 * std::numbers::pi);
+  require_edge_space(o, shaft_hz);  // before any file is opened
   std::unique_ptr<IasWriter> writer;
   if (!o.out.empty()) writer = std::make_unique<IasWriter>(o.out, fs);
-  EdgeOutput edges(o, sim.stats().static_speed_rad_s / (2 * std::numbers::pi));
+  EdgeOutput edges(o, shaft_hz);
   WhiteNoise noise(o.measurement_noise_rad_s, o.seed);
   std::vector<model::CarrierSample> measured;  // what is written when there is measurement noise
   Moments moments;
