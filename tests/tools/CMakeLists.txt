@@ -17,3 +17,9 @@ target_compile_definitions(test_tools_sim_schedule PRIVATE TORSION_SIM_EXE="$<TA
 torsion_add_gtest(test_tools_live_view SOURCES test_live_view.cpp ${PROJECT_SOURCE_DIR}/tools/torsion-sub/live_view.cpp
                   LIBS nlohmann_json::nlohmann_json)
 target_include_directories(test_tools_live_view PRIVATE ${PROJECT_SOURCE_DIR}/tools/torsion-sub)
+
+# torsion-sim's free-space check and clean stop on SIGINT/SIGTERM (issue 13, item 5c).
+torsion_add_gtest(test_tools_sim_guards SOURCES test_sim_guards.cpp LIBS torsion::signal nlohmann_json::nlohmann_json
+                  LABELS tools TIMEOUT 300)
+add_dependencies(test_tools_sim_guards torsion-sim)
+target_compile_definitions(test_tools_sim_guards PRIVATE TORSION_SIM_EXE="$<TARGET_FILE:torsion-sim>")
