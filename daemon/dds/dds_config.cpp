@@ -42,6 +42,17 @@ std::string xml_escape(const std::string& text) {
   return out;
 }
 
+// Why `text` cannot go into Cyclone's XML configuration as it is, or "": Cyclone's parser drops
+// control characters (a NUL even ends the whole configuration string) and trims the white space
+// around an element's text, so such a path would name another file there (fuzz_dds_profile).
+std::string not_carried_by_cyclone_xml(const std::string& text, bool element_text) {
+  for (const char c : text)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F)
+      return "contains a control character or NUL, which Cyclone DDS's XML configuration cannot carry";
+  if (element_text && !text.empty() && text.back() == ' ') return "ends in a space, which Cyclone DDS would drop";
+  return {};
+}
+
 std::string file_uri(const std::string& path) {
   return "file:" + std::filesystem::absolute(path).string();
 }
@@ -61,13 +72,19 @@ void parse_security(torsion::config::ObjectReader& r, SecurityConfig& out) {
     if (!out.enabled) continue;
     if (value->empty()) {
       r.report(key, "required when security is enabled (a file path)");
+    } else if (const std::string why = not_carried_by_cyclone_xml(*value, true); !why.empty()) {
+      r.report(key, why);
     } else if (!is_regular_file_noexcept(*value)) {
       r.report(key, "no such file '" + *value + "'");
     }
   }
   r.optional("plugin_dir", out.plugin_dir);
-  if (out.enabled && !out.plugin_dir.empty() && !is_directory_noexcept(out.plugin_dir)) {
-    r.report("plugin_dir", "no such directory '" + out.plugin_dir + "'");
+  if (out.enabled && !out.plugin_dir.empty()) {
+    if (const std::string why = not_carried_by_cyclone_xml(out.plugin_dir, false); !why.empty()) {
+      r.report("plugin_dir", why);
+    } else if (!is_directory_noexcept(out.plugin_dir)) {
+      r.report("plugin_dir", "no such directory '" + out.plugin_dir + "'");
+    }
   }
   r.finish();
 }

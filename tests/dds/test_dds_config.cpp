@@ -3,6 +3,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <tuple>
+#include <vector>
 
 #include <dds/dds.h>
 #include <gtest/gtest.h>
@@ -140,6 +142,35 @@ TEST(DdsConfig, SecurityFragmentNamesPluginsAndDocuments) {
     EXPECT_NE(xml.find(needle), std::string::npos) << needle;
   }
   EXPECT_NE(dds::domain_config_string(c).find(xml), std::string::npos);
+  std::filesystem::remove(f);
+}
+
+// Cyclone's XML parser drops control characters and trims the space after an element's text,
+// and a NUL ended the whole configuration string (the file check stats only the part before it,
+// so an existing file passed): such a path named another file in Cyclone's configuration, or cut
+// it mid-element, and the daemon failed at domain creation instead of at the config check. Found
+// by fuzz_dds_profile (docs/fuzzing.md).
+TEST(DdsConfig, SecurityPathsCycloneCannotCarryAreRefused) {
+  const std::string f = temp_file("torsion-sec.pem", "x");
+  const std::string nul(1, '\0');
+  const std::vector<std::tuple<std::string, std::string, std::string>> cases = {
+      {"identity_ca", f + nul + "x", "control character or NUL"},
+      {"governance", f + "\nx", "control character or NUL"},
+      {"permissions", f + " ", "ends in a space"},
+      {"plugin_dir", "/tmp" + nul + "x", "control character or NUL"},
+      {"plugin_dir", "/tmp\x7f", "control character or NUL"},
+  };
+  for (const auto& [key, value, why] : cases) {
+    nlohmann::json sec = {{"enabled", true},  {"identity_ca", f},    {"identity_certificate", f},
+                          {"private_key", f}, {"permissions_ca", f}, {"governance", f},
+                          {"permissions", f}};
+    sec[key] = value;
+    DdsConfig c;
+    const auto p = parse({{"security", sec}}, c);
+    ASSERT_EQ(p.size(), 1u) << key << "\n" << p.format("t");
+    EXPECT_EQ(p.list()[0].pointer, "/dds/security/" + key);
+    EXPECT_NE(p.list()[0].message.find(why), std::string::npos) << p.list()[0].message;
+  }
   std::filesystem::remove(f);
 }
 

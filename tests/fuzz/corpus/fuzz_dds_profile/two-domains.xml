@@ -1,0 +1,1 @@
+<CycloneDDS xmlns="https://cdds.io/config"><Domain id="0"><General><Interfaces><NetworkInterface address="127.0.0.1"/></Interfaces></General></Domain><Domain id=" 5 "><General><Interfaces><NetworkInterface autodetermine="true"/></Interfaces></General></Domain></CycloneDDS>
