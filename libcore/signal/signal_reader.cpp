@@ -145,17 +145,20 @@ Signal read_sndfile(const std::string& path, const ReadOptions& o) {
                                 std::to_string(o.channel) + " asked for");
   // Float data is read as stored; PCM is scaled to [-1, 1] (libsndfile's default).
   // The header's frame count is not trusted for sizing (a damaged header can claim 2^34
-  // frames): read in blocks until the data ends.
+  // frames): read in blocks until the data ends. The block holds 65536 samples, whatever the
+  // channel count: sized in frames, a 4 KB header claiming 1024 channels made it 256 MiB
+  // (fuzz_signal_file, docs/fuzzing.md).
   const auto chans = static_cast<std::size_t>(info.channels);
-  constexpr sf_count_t kBlockFrames = 65536;
-  std::vector<float> block(static_cast<std::size_t>(kBlockFrames) * chans);
+  constexpr std::size_t kBlockSamples = 65536;
+  const auto block_frames = static_cast<sf_count_t>(std::max<std::size_t>(1, kBlockSamples / chans));
+  std::vector<float> block(static_cast<std::size_t>(block_frames) * chans);
   Signal s;
   s.format = Format::sndfile;
   s.sample_rate_hz = info.samplerate;
   s.variable = "channel " + std::to_string(o.channel);
   sf_count_t frames = 0;
   for (;;) {
-    const sf_count_t got = sf_readf_float(f.get(), block.data(), kBlockFrames);
+    const sf_count_t got = sf_readf_float(f.get(), block.data(), block_frames);
     if (got <= 0) break;
     frames += got;
     for (sf_count_t i = 0; i < got; ++i) s.samples.push_back(block[static_cast<std::size_t>(i) * chans + o.channel]);
