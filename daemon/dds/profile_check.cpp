@@ -151,9 +151,12 @@ void capture(void* ptr, const dds_log_data_t* d) {
 std::string read_profile_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot read network profile '" + path + "'");
-  std::string xml(kMaxProfileBytes + 1, '\0');
-  in.read(xml.data(), static_cast<std::streamsize>(xml.size()));
-  xml.resize(static_cast<std::size_t>(in.gcount()));
+  // Read in blocks up to one byte past the limit: a 1 KB profile does not cost a zeroed 1 MiB
+  // buffer (it did, which was most of fuzz_dds_profile's time).
+  std::string xml;
+  std::array<char, 16384> block{};
+  while (xml.size() <= kMaxProfileBytes && in.read(block.data(), block.size()).gcount() > 0)
+    xml.append(block.data(), static_cast<std::size_t>(in.gcount()));
   if (xml.size() > kMaxProfileBytes) throw std::runtime_error("network profile '" + path + "' is larger than 1 MiB");
   if (xml.rfind("<?xml", 0) == 0) {
     const auto end = xml.find("?>");

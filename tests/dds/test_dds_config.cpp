@@ -127,6 +127,17 @@ TEST(DdsConfig, ProfileFileIsReadWithoutItsXmlDeclaration) {
   std::filesystem::remove(path);
 }
 
+// read_profile_file reads in blocks now; the 1 MiB limit is where it was.
+TEST(DdsConfig, ProfileFileOfMoreThan1MiBIsRefused) {
+  const std::string limit(std::size_t{1} << 20, ' ');
+  const std::string ok = temp_file("torsion-1mib.xml", limit);
+  EXPECT_EQ(dds::read_profile_file(ok).size(), limit.size());
+  const std::string big = temp_file("torsion-1mib-plus.xml", limit + " ");
+  EXPECT_THROW((void)dds::read_profile_file(big), std::runtime_error);
+  std::filesystem::remove(ok);
+  std::filesystem::remove(big);
+}
+
 TEST(DdsConfig, SecurityFragmentNamesPluginsAndDocuments) {
   const std::string f = temp_file("torsion-sec.pem", "x");
   DdsConfig c;
