@@ -171,6 +171,8 @@ Signal read_sndfile(const std::string& path, const ReadOptions& o) {
   // Float data is read as stored; PCM is scaled to [-1, 1] (libsndfile's default).
   // The header's frame count is not trusted for sizing (a damaged header can claim 2^34
   // frames): read in blocks of at most 2^18 samples (all channels) until the data or the limit ends.
+  // Sized in samples, not frames: in frames a 4 KB header claiming 1024 channels made the block
+  // 256 MiB (fuzz_signal_file, docs/fuzzing.md).
   const auto chans = static_cast<std::size_t>(info.channels);
   const auto block_frames = static_cast<sf_count_t>(std::max<std::size_t>(1, (std::size_t{1} << 18) / chans));
   std::vector<float> block(static_cast<std::size_t>(block_frames) * chans);
