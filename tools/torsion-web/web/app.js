@@ -10,7 +10,7 @@ const FAMILY_LABELS = { inner_race: "BPFI\u1d9c", outer_race: "BPFO\u1d9c", ball
                         cage: "FTF\u1d9c", race_rotation: "f\u1d63" };
 const FAMILY_ORDER = ["inner_race", "outer_race", "ball", "cage", "race_rotation"];
 const HARMONICS = 3;
-const torsion = { connected: false, channels: {}, alarms: [], status: null, received: {} };
+const torsion = { connected: false, channels: {}, alarms: [], status: null, nodes: {}, received: {} };
 window.torsion = torsion;
 
 function el(tag, attrs = {}, text) {
@@ -134,18 +134,27 @@ function table(headers, rows) {
 // Only the reasons that lost something: the daemon lists every reason it counts, mostly at 0.
 const drops = (d) => Object.entries(d).filter(([, v]) => v > 0).map(([k, v]) => `${k} ${v}`).join(", ") || "none";
 
-function onStatus(m) {
-  torsion.status = m;
-  document.getElementById("node").textContent =
-    `${m.node} · up ${fmt(m.uptime_s, 0)} s · published ${m.published} · publish errors ${m.publish_errors}`;
-  document.getElementById("status").replaceChildren(
+// One daemon's sources and channels; headed by its node name when several daemons publish.
+function statusOf(m, headed) {
+  return [
+    ...(headed ? [el("h3", { "data-node": m.node }, m.node)] : []),
     el("h3", {}, "sources"),
     table(["source", "state", "rate Hz", "gaps", "drops"],
           m.sources.map((s) => [`${s.name} (${s.plugin})`, s.state, fmt(s.input_rate_hz, 0), s.gaps, drops(s.drops)])),
     el("h3", {}, "channels"),
     table(["channel", "state", "rate Hz", "ring", "windows", "drops", "baseline"],
           m.channels.map((c) => [c.name, c.state, fmt(c.input_rate_hz, 0), fmt(c.ring_fill),
-                                 `${c.windows} (${c.windows_skipped} skipped)`, drops(c.drops), c.baseline.state])));
+                                 `${c.windows} (${c.windows_skipped} skipped)`, drops(c.drops), c.baseline.state]))];
+}
+
+// Status is keyed by node: each daemon on the partition keeps its own section.
+function onStatus(m) {
+  torsion.status = m;
+  torsion.nodes[m.node] = m;
+  const nodes = Object.values(torsion.nodes).sort((a, b) => a.node.localeCompare(b.node));
+  document.getElementById("node").textContent = nodes.map((n) =>
+    `${n.node} · up ${fmt(n.uptime_s, 0)} s · published ${n.published} · publish errors ${n.publish_errors}`).join("  |  ");
+  document.getElementById("status").replaceChildren(...nodes.flatMap((n) => statusOf(n, nodes.length > 1)));
 }
 
 // A history row: one past window (or aged hour) of a channel's trends.
