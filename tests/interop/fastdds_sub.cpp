@@ -6,7 +6,9 @@
 //   {"event": "participant_discovered" | "participant_removed" | "participant_dropped", "guid_prefix": ...}
 //   {"event": "writer_matched" | "writer_unmatched", "topic": ..., "guid_prefix": (the writer's participant)}
 // removed = the remote participant announced that it left; dropped = its lease expired.
-// Exit status: 0 when the counts arrived (and, with --until-unmatched, every writer left);
+// Exit status: 0 when the counts arrived (and, with --until-unmatched, every writer left and
+// then their participant: removed or dropped; the writers' disposals come first, the
+// participant's a moment later, and an exit between the two hid the participant's);
 // 3 at --timeout first; 2 on bad arguments; 1 on a DDS error.
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -26,6 +28,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -79,8 +82,26 @@ class ParticipantEvents : public fdds::DomainParticipantListener {
                        : info.status == Info::REMOVED_PARTICIPANT  ? "participant_removed"
                        : info.status == Info::DROPPED_PARTICIPANT  ? "participant_dropped"
                                                                    : nullptr;
-    if (what != nullptr) emit({{"event", what}, {"guid_prefix", prefix_text(info.info.m_guid.guidPrefix)}});
+    if (what == nullptr) return;
+    const std::string prefix = prefix_text(info.info.m_guid.guidPrefix);
+    if (info.status != Info::DISCOVERED_PARTICIPANT) {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      gone_.push_back(prefix);
+    }
+    emit({{"event", what}, {"guid_prefix", prefix}});
   }
+  // Whether the participant with this GUID prefix has been removed or dropped.
+  [[nodiscard]] bool gone(const std::string& prefix) const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& g : gone_) {
+      if (g == prefix) return true;
+    }
+    return false;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::vector<std::string> gone_;
 };
 
 class ReaderEvents : public fdds::DataReaderListener {
@@ -90,8 +111,18 @@ class ReaderEvents : public fdds::DataReaderListener {
     matched_.store(s.current_count);
     if (s.current_count_change > 0) ever_matched_.store(true);
     const auto writer = eprosima::fastrtps::rtps::iHandle2GUID(s.last_publication_handle);
+    const std::string prefix = prefix_text(writer.guidPrefix);
+    if (s.current_count_change > 0) {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      writer_prefix_ = prefix;
+    }
     emit({{"event", s.current_count_change > 0 ? "writer_matched" : "writer_unmatched"},
-          {"topic", topic_}, {"matched", s.current_count}, {"guid_prefix", prefix_text(writer.guidPrefix)}});
+          {"topic", topic_}, {"matched", s.current_count}, {"guid_prefix", prefix}});
+  }
+  // The participant of the writer matched last (torsiond's).
+  [[nodiscard]] std::string writer_prefix() const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return writer_prefix_;
   }
   void on_requested_incompatible_qos(fdds::DataReader*, const fdds::RequestedIncompatibleQosStatus& s) override {
     emit({{"event", "incompatible_qos"}, {"topic", topic_}, {"policy_id", s.last_policy_id}});
@@ -102,6 +133,8 @@ class ReaderEvents : public fdds::DataReaderListener {
   std::string topic_;
   std::atomic<int> matched_{0};
   std::atomic<bool> ever_matched_{false};
+  mutable std::mutex mutex_;
+  std::string writer_prefix_;
 };
 
 // One topic: its type, reader and the samples still wanted.
@@ -175,7 +208,9 @@ int run(const Options& o) {
     while (std::chrono::steady_clock::now() < deadline) {
       const bool more_indicators = indicators.drain();
       const bool more_status = status.drain();
-      const bool waiting_for_leave = o.until_unmatched && !(indicators.events().all_left() && status.events().all_left());
+      const bool writers_left = indicators.events().all_left() && status.events().all_left();
+      const bool waiting_for_leave =
+          o.until_unmatched && !(writers_left && participant_events.gone(indicators.events().writer_prefix()));
       if (!more_indicators && !more_status && !waiting_for_leave) {
         rc = 0;
         break;

@@ -10,11 +10,12 @@ Checks (docs/topics.md, "Other DDS implementations"):
   - Fast DDS stayed on loopback: all its UDP sockets are bound to 127.0.0.1 and it joined no
     multicast group;
   - when torsiond stops (SIGINT) its writers and participant leave explicitly ("removed"),
-    not by lease expiry ("dropped"); the delays are printed. The participant's disposal goes
-    out once, best-effort (SPDP, RTPS 2.2 section 8.5.3), and torsiond's process is gone before
-    anything could resend the writers' disposals, so one lost burst on a loaded machine ends
-    in lease expiry even when everything is right. A lease expiry is therefore run once more;
-    two in a row fail (without the key hash Fast DDS ignores the disposals every time).
+    not by lease expiry ("dropped"); the delays are printed. The Fast DDS subscriber waits, after
+    the writers' disposals, for the participant's too (it once exited between the two, and the
+    run read as a lease expiry). The participant's disposal goes out once, best-effort (SPDP,
+    RTPS 2.2 section 8.5.3), so one lost packet on a loaded machine ends in lease expiry even
+    when everything is right: a lease expiry runs the scenario once more, and two in a row fail
+    (without the key hash Fast DDS ignores the disposals every time).
 Exit 0 on success, 1 on a failed check (with the reason).
 """
 import argparse
