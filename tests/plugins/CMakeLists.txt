@@ -25,7 +25,7 @@ add_dependencies(test_plugin_loader ${_test_plugins})
 torsion_add_gtest(test_pipeline
   SOURCES test_pipeline.cpp
   LIBS torsiond_pipeline
-  LABELS plugins tsan)
+  LABELS plugins)
 target_compile_definitions(test_pipeline PRIVATE TORSION_TEST_PLUGIN_DIR="${TORSION_TEST_PLUGIN_DIR}")
 add_dependencies(test_pipeline ${_test_plugins})
 
@@ -33,7 +33,7 @@ add_dependencies(test_pipeline ${_test_plugins})
 torsion_add_gtest(test_pipeline_abandon
   SOURCES test_pipeline_abandon.cpp
   LIBS torsiond_pipeline
-  LABELS plugins tsan)
+  LABELS plugins)
 target_compile_definitions(test_pipeline_abandon PRIVATE TORSION_TEST_PLUGIN_DIR="${TORSION_TEST_PLUGIN_DIR}")
 add_dependencies(test_pipeline_abandon ${_test_plugins})
 

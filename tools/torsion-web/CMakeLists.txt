@@ -15,6 +15,10 @@ endif()
 
 # The parts without I/O, unit-tested (tests/web).
 add_library(torsion_web_core STATIC foxglove.cpp schemas.cpp access.cpp options.cpp static_files.cpp)
+# GCC 12 under ASan reports boost::optional in Beast's basic_parser (a system header, inlined
+# into our code) as maybe-uninitialized: a known false positive that -Werror would turn into a
+# failed sanitizer build. Everything that includes Beast links this library.
+target_compile_options(torsion_web_core PUBLIC $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 target_include_directories(torsion_web_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(torsion_web_core
   PUBLIC torsiond_dds torsiond_history nlohmann_json::nlohmann_json Boost::headers
