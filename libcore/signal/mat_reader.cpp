@@ -167,7 +167,33 @@ std::string variable_number(const std::string& name) {
 struct Mat5Layout {
   std::size_t whole = 0;      // elements complete (all of them when nothing is cut)
   std::uint64_t missing = 0;  // bytes the last element declares beyond the end of the file; 0: intact
+  std::string damaged;        // a sub-element larger than its variable: what and where; "": none
 };
+
+// The sub-elements of an uncompressed variable (miMATRIX) at [begin, end), as far as the file
+// holds them: each must fit in its variable. matio allocates what a dimension or name tag
+// declares before it reads a byte of it, so a tag claiming gigabytes inside an 800-byte file
+// is refused here, before matio sees it (fuzz_signal_file, docs/fuzzing.md).
+template <class U32>
+std::string check_matrix(std::ifstream& f, std::uint64_t begin, std::uint64_t end, std::uint64_t size,
+                         const U32& u32) {
+  for (std::uint64_t at = begin; at + 8 <= std::min(end, size);) {
+    unsigned char tag[8];
+    f.seekg(static_cast<std::streamoff>(at));
+    if (!f.read(reinterpret_cast<char*>(tag), sizeof tag)) return "";
+    const std::uint32_t type = u32(tag);
+    if ((type >> 16) != 0) {  // a small element: 4 bytes of data packed into its tag
+      at += 8;
+      continue;
+    }
+    const std::uint64_t sub_end = at + 8 + u32(tag + 4);
+    if (sub_end > end)
+      return "a sub-element at byte " + std::to_string(at) + " declares " + std::to_string(u32(tag + 4)) +
+             " bytes, more than its variable's " + std::to_string(end - begin);
+    at = (sub_end + 7) / 8 * 8;
+  }
+  return "";
+}
 
 Mat5Layout mat5_layout(const std::string& path) {
   Mat5Layout l;
@@ -190,6 +216,7 @@ Mat5Layout mat5_layout(const std::string& path) {
   };
   const unsigned version = big_endian ? (h[124] << 8 | h[125]) : (h[125] << 8 | h[124]);
   if (version != 0x0100) return l;  // 7.3 (HDF5) or unknown: not walked
+  constexpr std::uint32_t kMiMatrix = 14;
   constexpr std::uint32_t kMiCompressed = 15;
   std::uint64_t at = 128;
   while (at + 8 <= size) {
@@ -199,6 +226,8 @@ Mat5Layout mat5_layout(const std::string& path) {
     const std::uint32_t type = u32(tag);
     if ((type >> 16) != 0) return Mat5Layout{};  // a packed small element at the top: not a layout we know
     const std::uint64_t end = at + 8 + u32(tag + 4);
+    if (type == kMiMatrix) l.damaged = check_matrix(f, at + 8, end, size, u32);
+    if (!l.damaged.empty()) return l;
     if (end > size) {
       l.missing = end - size;
       return l;
@@ -377,13 +406,14 @@ Signal read_mat(const std::string& path, const ReadOptions& o) {
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) throw SignalError(path, "no such file");
   }
-  MatPtr mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
-  if (!mat) throw SignalError(path, "not a readable MATLAB .mat file");
-  const std::vector<VarInfo> vars = list_variables(mat.get());
   // Cut short? matio lists the variables in file order, one per top-level element, so the first
   // layout.whole of them are complete. The variable read must be; one after it may be cut (the
   // signal is then read, with truncated set). Any failure on a cut file says it looks truncated.
   const Mat5Layout layout = mat5_layout(path);
+  if (!layout.damaged.empty()) throw SignalError(path, "is a damaged MATLAB file: " + layout.damaged);
+  MatPtr mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
+  if (!mat) throw SignalError(path, "not a readable MATLAB .mat file");
+  const std::vector<VarInfo> vars = list_variables(mat.get());
   if (std::all_of(vars.begin(), vars.end(), [](const VarInfo& v) { return v.name.empty(); }))
     throw SignalError(path, no_variables_reason(layout));
   if (layout.missing == 0) return read_chosen(path, o, mat.get(), vars, vars.size());

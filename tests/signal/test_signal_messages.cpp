@@ -108,6 +108,39 @@ TEST_F(SignalMessages, CorruptMatNamesTheDamageNotAnEmptyList) {
   EXPECT_NE(eb.find("damaged"), std::string::npos) << eb;
 }
 
+// A dimensions tag that declares more than its variable holds: matio allocated what it declared
+// (3.8 GB from an 800-byte file, found by fuzz_signal_file). Refused before matio reads it.
+TEST_F(SignalMessages, MatSubElementLargerThanItsVariableIsRefusedBeforeMatioAllocates) {
+  const fs::path p = dir_ / "x.mat";
+  {
+    mat_t* mat = Mat_CreateVer(p.c_str(), nullptr, MAT_FT_MAT5);
+    ASSERT_NE(mat, nullptr);
+    std::vector<double> v(100, 1.0);
+    size_t dims[2] = {v.size(), 1};
+    matvar_t* m = Mat_VarCreate("x", MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, v.data(), 0);
+    Mat_VarWrite(mat, m, MAT_COMPRESSION_NONE);
+    Mat_VarFree(m);
+    Mat_Close(mat);
+  }
+  std::string bytes;
+  {
+    std::ifstream in(p, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  EXPECT_EQ(error_of(p), "") << "the intact file reads";
+  // Header 128 bytes, the variable's tag 8, array flags 16: the dimensions tag at 152, type 5
+  // (miINT32), its byte count at 156.
+  ASSERT_EQ(static_cast<unsigned char>(bytes[152]), 5u);
+  std::string damaged = bytes.substr(0, 156);
+  put32(damaged, 0xF0000000u);
+  damaged += bytes.substr(160);
+  const fs::path bad = dir_ / "huge-dims.mat";
+  std::ofstream(bad, std::ios::binary) << damaged;
+  const std::string e = error_of(bad);
+  EXPECT_EQ(e.rfind(bad.string() + ": is a damaged MATLAB file: ", 0), 0u) << e;
+  EXPECT_NE(e.find("declares 4026531840 bytes"), std::string::npos) << e;
+}
+
 // Raw float32 is read by the file's size: a FIFO has none, and file_size's bare "filesystem
 // error" reached torsion-analyze's user as an internal error.
 TEST_F(SignalMessages, RawFromAFifoSaysItIsNotARegularFile) {
