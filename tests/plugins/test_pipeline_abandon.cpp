@@ -20,6 +20,13 @@ using namespace torsion::daemon::pipeline;
 using namespace torsion::daemon::pipeline::testing;
 using namespace std::chrono_literals;
 
+// LeakSanitizer (the ASan stage of scripts/test): the source this test wedges is abandoned on
+// purpose, so its plugin handle is still held by a thread that never returns when the process
+// exits. That one leak is the behaviour under test; any other leak in this binary still fails.
+extern "C" const char* __lsan_default_suppressions() {  // NOLINT: the sanitizer runtime's hook
+  return "leak:PipelineAbandon_Issue13AbandonedThreadDoesNotWriteToFreedLinks_Test\n";
+}
+
 namespace {
 
 constexpr unsigned char kPoison = 0xA5;
