@@ -71,24 +71,24 @@ TEST_F(SignalMessages, WavWithASampleRateOfZeroSaysSoInWords) {
   EXPECT_EQ(error_of(good), "");
 }
 
+// Writes an uncompressed level-5 .mat with one variable "x" of `n` doubles; returns its bytes.
+std::string write_mat(const fs::path& p, std::size_t n) {
+  mat_t* mat = Mat_CreateVer(p.c_str(), nullptr, MAT_FT_MAT5);
+  if (mat == nullptr) return "";
+  std::vector<double> v(n, 1.0);
+  size_t dims[2] = {v.size(), 1};
+  matvar_t* m = Mat_VarCreate("x", MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, v.data(), 0);
+  Mat_VarWrite(mat, m, MAT_COMPRESSION_NONE);
+  Mat_VarFree(m);
+  Mat_Close(mat);
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
 // A level-5 .mat whose only variable is damaged or cut: matio lists no variable at all.
 TEST_F(SignalMessages, CorruptMatNamesTheDamageNotAnEmptyList) {
   const fs::path p = dir_ / "x.mat";
-  {
-    mat_t* mat = Mat_CreateVer(p.c_str(), nullptr, MAT_FT_MAT5);
-    ASSERT_NE(mat, nullptr);
-    std::vector<double> v(1000, 1.0);
-    size_t dims[2] = {v.size(), 1};
-    matvar_t* m = Mat_VarCreate("x", MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, v.data(), 0);
-    Mat_VarWrite(mat, m, MAT_COMPRESSION_NONE);
-    Mat_VarFree(m);
-    Mat_Close(mat);
-  }
-  std::string bytes;
-  {
-    std::ifstream in(p, std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), {});
-  }
+  const std::string bytes = write_mat(p, 1000);
   ASSERT_GT(bytes.size(), 200u);
   // Cut inside the variable: it ends before its declared size.
   const fs::path cut = dir_ / "cut.mat";
@@ -112,21 +112,8 @@ TEST_F(SignalMessages, CorruptMatNamesTheDamageNotAnEmptyList) {
 // (3.8 GB from an 800-byte file, found by fuzz_signal_file). Refused before matio reads it.
 TEST_F(SignalMessages, MatSubElementLargerThanItsVariableIsRefusedBeforeMatioAllocates) {
   const fs::path p = dir_ / "x.mat";
-  {
-    mat_t* mat = Mat_CreateVer(p.c_str(), nullptr, MAT_FT_MAT5);
-    ASSERT_NE(mat, nullptr);
-    std::vector<double> v(100, 1.0);
-    size_t dims[2] = {v.size(), 1};
-    matvar_t* m = Mat_VarCreate("x", MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, v.data(), 0);
-    Mat_VarWrite(mat, m, MAT_COMPRESSION_NONE);
-    Mat_VarFree(m);
-    Mat_Close(mat);
-  }
-  std::string bytes;
-  {
-    std::ifstream in(p, std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), {});
-  }
+  const std::string bytes = write_mat(p, 100);
+  ASSERT_GT(bytes.size(), 200u);
   EXPECT_EQ(error_of(p), "") << "the intact file reads";
   // Header 128 bytes, the variable's tag 8, array flags 16: the dimensions tag at 152, type 5
   // (miINT32), its byte count at 156.

@@ -54,7 +54,8 @@ packages=$(needed_packages "$@" | sort -u)
 
 # The root is complete when its init exists (path inside the root, relative to it).
 init_in_root=usr/lib/systemd/systemd
-if [ -x "$cache/root/$init_in_root" ] && [ -f "$cache/root.stamp" ] &&
+root=$cache/root
+if [ -x "$root/$init_in_root" ] && [ -f "$cache/root.stamp" ] &&
    [ -z "$(comm -23 <(echo "$packages") <(sort -u "$cache/root.stamp"))" ]; then
   rm -f "$err_file"
   exit 0
@@ -74,7 +75,7 @@ if ! debootstrap --variant=minbase --include="$(echo "$packages" | paste -sd,)" 
 fi
 # Nothing from the host leaks in: the container gets its own machine id at first boot.
 : >"$cache/root.tmp/etc/machine-id"
-mv "$cache/root.tmp" "$cache/root"
+mv "$cache/root.tmp" "$root"
 echo "$packages" >"$cache/root.stamp"
 rm -f "$err_file"
 echo "make-rootfs: Debian $suite root in $cache/root"
