@@ -168,32 +168,136 @@ struct Mat5Layout {
   std::size_t whole = 0;      // elements complete (all of them when nothing is cut)
   std::uint64_t missing = 0;  // bytes the last element declares beyond the end of the file; 0: intact
   std::string damaged;        // a sub-element larger than its variable: what and where; "": none
+  std::vector<std::string> variable_damage;  // per element in file order: why it cannot be read; "": none
 };
 
+// Data types of level-5 elements (MAT-File Format, table 1-1).
+constexpr std::uint32_t kMiInt8 = 1, kMiInt32 = 5, kMiUint32 = 6, kMiMatrix = 14, kMiCompressed = 15;
+
 // The sub-elements of an uncompressed variable (miMATRIX) at [begin, end), as far as the file
-// holds them: each must fit in its variable. matio allocates what a dimension or name tag
-// declares before it reads a byte of it, so a tag claiming gigabytes inside an 800-byte file
-// is refused here, before matio sees it (fuzz_signal_file, docs/fuzzing.md).
+// holds them, and of the variables nested in it (struct fields, cell elements). matio allocates
+// what a tag or the dimensions declare before it reads a byte, so damage is found here, before
+// matio sees it (fuzz_signal_file, docs/fuzzing.md):
+// - every sub-element must fit in its variable: matio allocates a dimensions or name tag while
+//   it merely lists the variables, so such a file is refused whole (`file`);
+// - the dimensions must not declare more elements than the variable's bytes can carry: at least
+//   one byte per element of a numeric or char array (the smallest stored type, miINT8), a tag of
+//   8 bytes per cell element and per struct element and field. matio allocates the elements
+//   when it reads the variable (a struct field declaring 2e17 elements in 56 bytes made it ask
+//   for 4.5e17 bytes), so only that variable is refused (`variable`); the others still read.
+struct Mat5Damage {
+  std::string file;
+  std::string variable;
+};
+
 template <class U32>
-std::string check_matrix(std::ifstream& f, std::uint64_t begin, std::uint64_t end, std::uint64_t size,
-                         const U32& u32) {
-  for (std::uint64_t at = begin; at + 8 <= std::min(end, size);) {
-    unsigned char tag[8];
-    f.seekg(static_cast<std::streamoff>(at));
-    if (!f.read(reinterpret_cast<char*>(tag), sizeof tag)) return "";
-    const std::uint32_t type = u32(tag);
-    if ((type >> 16) != 0) {  // a small element: 4 bytes of data packed into its tag
-      at += 8;
-      continue;
+class Mat5MatrixCheck {
+ public:
+  Mat5MatrixCheck(std::ifstream& f, std::uint64_t size, const U32& u32) : f_(f), size_(size), u32_(u32) {}
+
+  // What is wrong with the variable at [begin, end) and everything nested in it; empty: sound.
+  Mat5Damage check(std::uint64_t begin, std::uint64_t end, int depth) {
+    if (depth > kMaxDepth)
+      return {"variables nested more than " + std::to_string(kMaxDepth) + " deep at byte " + std::to_string(begin), ""};
+    Header h;
+    std::size_t index = 0;
+    for (std::uint64_t at = begin; at + 8 <= std::min(end, size_);) {
+      unsigned char tag[8];
+      if (!read_at(at, tag, sizeof tag)) return {};
+      const std::uint32_t type = u32_(tag);
+      if ((type >> 16) != 0) {  // a small element: up to 4 bytes of data packed into its tag
+        if (index == 3 && (type & 0xFFFF) == kMiInt32) h.field_name_length = u32_(tag + 4);
+        at += 8;
+        ++index;
+        continue;
+      }
+      const std::uint32_t bytes = u32_(tag + 4);
+      const std::uint64_t sub_end = at + 8 + bytes;
+      if (sub_end > end)
+        return {"a sub-element at byte " + std::to_string(at) + " declares " + std::to_string(bytes) +
+                    " bytes, more than its variable's " + std::to_string(end - begin),
+                ""};
+      if (std::string e = note(h, index, at, type, bytes); !e.empty()) return {e, ""};
+      if (type == kMiMatrix)
+        if (Mat5Damage d = check(at + 8, sub_end, depth + 1); !d.file.empty() || !d.variable.empty()) return d;
+      at = (sub_end + 7) / 8 * 8;
+      ++index;
     }
-    const std::uint64_t sub_end = at + 8 + u32(tag + 4);
-    if (sub_end > end)
-      return "a sub-element at byte " + std::to_string(at) + " declares " + std::to_string(u32(tag + 4)) +
-             " bytes, more than its variable's " + std::to_string(end - begin);
-    at = (sub_end + 7) / 8 * 8;
+    return {"", elements_fit(h, begin, end, depth)};
   }
-  return "";
-}
+
+ private:
+  static constexpr int kMaxDepth = 16;
+  enum : std::uint32_t { kCell = 1, kStruct = 2, kObject = 3, kChar = 4, kSparse = 5, kLastNumeric = 15 };
+
+  // What the first sub-elements say: array flags (class), dimensions, and for a struct its field
+  // name length (a small element) and the field names.
+  struct Header {
+    std::uint32_t cls = 0;
+    std::optional<std::uint64_t> elements;  // product of the dimensions; nullopt: none read yet
+    bool overflow = false;
+    std::uint32_t field_name_length = 0;
+    std::uint64_t field_names_bytes = 0;
+  };
+
+  bool read_at(std::uint64_t at, unsigned char* out, std::size_t n) {
+    f_.clear();
+    f_.seekg(static_cast<std::streamoff>(at));
+    return static_cast<bool>(f_.read(reinterpret_cast<char*>(out), static_cast<std::streamsize>(n)));
+  }
+
+  std::string note(Header& h, std::size_t index, std::uint64_t at, std::uint32_t type, std::uint32_t bytes) {
+    if (index == 0 && type == kMiUint32 && bytes >= 8) {
+      unsigned char flags[4];
+      if (read_at(at + 8, flags, sizeof flags)) h.cls = u32_(flags) & 0xFF;
+    } else if (index == 1 && type == kMiInt32) {
+      if (bytes > 4 * 64) return "the dimensions at byte " + std::to_string(at) + " have more than 64 entries";
+      std::vector<unsigned char> dims(bytes);
+      if (!read_at(at + 8, dims.data(), dims.size())) return "";
+      std::uint64_t product = 1;
+      for (std::size_t i = 0; i + 4 <= dims.size(); i += 4) {
+        const auto d = static_cast<std::int32_t>(u32_(dims.data() + i));
+        if (d < 0) return "a negative dimension at byte " + std::to_string(at + 8 + i);
+        h.overflow = h.overflow || __builtin_mul_overflow(product, static_cast<std::uint64_t>(d), &product);
+      }
+      h.elements = product;
+    } else if (index == 3 && type == kMiInt32 && bytes >= 4) {  // the field name length, not packed
+      unsigned char length[4];
+      if (read_at(at + 8, length, sizeof length)) h.field_name_length = u32_(length);
+    } else if (index == 4 && type == kMiInt8) {
+      h.field_names_bytes = bytes;
+    }
+    return "";
+  }
+
+  // Bytes the declared elements need at the least, against the variable's own.
+  std::string elements_fit(const Header& h, std::uint64_t begin, std::uint64_t end, int depth) const {
+    if (!h.elements) return "";
+    std::uint64_t per_element = 0;
+    if (h.cls == kCell) {
+      per_element = 8;
+    } else if (h.cls == kStruct) {
+      const std::uint64_t fields = h.field_name_length == 0 ? 0 : h.field_names_bytes / h.field_name_length;
+      if (__builtin_mul_overflow(fields, std::uint64_t{8}, &per_element)) return too_many(h, begin, end, depth);
+    } else if (h.cls == kChar || (h.cls > kSparse && h.cls <= kLastNumeric)) {
+      per_element = 1;
+    }
+    std::uint64_t need = 0;
+    if (h.overflow || __builtin_mul_overflow(*h.elements, per_element, &need) || need > end - begin)
+      return too_many(h, begin, end, depth);
+    return "";
+  }
+
+  static std::string too_many(const Header& h, std::uint64_t begin, std::uint64_t end, int depth) {
+    return (depth == 0 ? std::string("it") : "a variable in it at byte " + std::to_string(begin - 8)) +
+           " declares " + (h.overflow ? std::string("more than 2^64") : std::to_string(*h.elements)) +
+           " elements in " + std::to_string(end - begin) + " bytes";
+  }
+
+  std::ifstream& f_;
+  std::uint64_t size_;
+  const U32& u32_;
+};
 
 Mat5Layout mat5_layout(const std::string& path) {
   Mat5Layout l;
@@ -216,8 +320,6 @@ Mat5Layout mat5_layout(const std::string& path) {
   };
   const unsigned version = big_endian ? (h[124] << 8 | h[125]) : (h[125] << 8 | h[124]);
   if (version != 0x0100) return l;  // 7.3 (HDF5) or unknown: not walked
-  constexpr std::uint32_t kMiMatrix = 14;
-  constexpr std::uint32_t kMiCompressed = 15;
   std::uint64_t at = 128;
   while (at + 8 <= size) {
     unsigned char tag[8];
@@ -226,7 +328,10 @@ Mat5Layout mat5_layout(const std::string& path) {
     const std::uint32_t type = u32(tag);
     if ((type >> 16) != 0) return Mat5Layout{};  // a packed small element at the top: not a layout we know
     const std::uint64_t end = at + 8 + u32(tag + 4);
-    if (type == kMiMatrix) l.damaged = check_matrix(f, at + 8, end, size, u32);
+    Mat5Damage d;
+    if (type == kMiMatrix) d = Mat5MatrixCheck(f, size, u32).check(at + 8, end, 0);
+    l.damaged = d.file;
+    l.variable_damage.push_back(d.variable);
     if (!l.damaged.empty()) return l;
     if (end > size) {
       l.missing = end - size;
@@ -354,18 +459,25 @@ static Chosen choose_variable(const std::string& path, const ReadOptions& o, con
 
 // The read of the chosen variable. Only the first `whole` variables (in file order) are complete.
 static Signal read_chosen(const std::string& path, const ReadOptions& o, mat_t* mat,
-                          const std::vector<VarInfo>& vars, std::size_t whole) {
+                          const std::vector<VarInfo>& vars, const Mat5Layout& layout, std::size_t whole) {
   auto has = [&](const std::string& n) {
     return std::any_of(vars.begin(), vars.end(), [&](const VarInfo& v) { return v.name == n; });
   };
-  auto complete = [&](const std::string& n) {
-    const auto it = std::find_if(vars.begin(), vars.end(), [&](const VarInfo& v) { return v.name == n; });
-    return it != vars.end() && static_cast<std::size_t>(it - vars.begin()) < whole;
+  auto index_of = [&](const std::string& n) {
+    return static_cast<std::size_t>(
+        std::find_if(vars.begin(), vars.end(), [&](const VarInfo& v) { return v.name == n; }) - vars.begin());
+  };
+  auto complete = [&](const std::string& n) { return index_of(n) < std::min(whole, vars.size()); };
+  auto damage = [&](const std::string& n) {
+    const std::size_t i = index_of(n);
+    return i < layout.variable_damage.size() ? layout.variable_damage[i] : std::string();
   };
   Signal s;
   s.format = Format::mat;
   const auto [name, field] = choose_variable(path, o, vars);
   refuse_oversized(path, o, name, vars);
+  if (const std::string why = damage(name); !why.empty())
+    throw SignalError(path, "variable '" + name + "' is damaged: " + why);
 
   VarPtr v(Mat_VarRead(mat, name.c_str()));
   if (!v) throw SignalError(path, "cannot read variable '" + name + "'");
@@ -392,7 +504,7 @@ static Signal read_chosen(const std::string& path, const ReadOptions& o, mat_t* 
     s.variable = name;
     // CWRU: X<rec>RPM beside X<rec>_DE_time.
     const std::string rpm = name.substr(0, name.find('_')) + "RPM";
-    if (rpm != name && has(rpm) && complete(rpm)) {  // a cut one would read as garbage
+    if (rpm != name && has(rpm) && complete(rpm) && damage(rpm).empty()) {  // a cut one would read as garbage
       VarPtr r(Mat_VarRead(mat, rpm.c_str()));
       if (r) s.shaft_speed_hz_hint = scalar(r.get()) / 60.0;
     }
@@ -416,12 +528,12 @@ Signal read_mat(const std::string& path, const ReadOptions& o) {
   const std::vector<VarInfo> vars = list_variables(mat.get());
   if (std::all_of(vars.begin(), vars.end(), [](const VarInfo& v) { return v.name.empty(); }))
     throw SignalError(path, no_variables_reason(layout));
-  if (layout.missing == 0) return read_chosen(path, o, mat.get(), vars, vars.size());
+  if (layout.missing == 0) return read_chosen(path, o, mat.get(), vars, layout, vars.size());
   const std::string cut = "looks truncated (it ends " + std::to_string(layout.missing) +
                           " byte(s) before its last variable does)";
   Signal s;
   try {
-    s = read_chosen(path, o, mat.get(), vars, layout.whole);
+    s = read_chosen(path, o, mat.get(), vars, layout, layout.whole);
   } catch (const SignalError& e) {
     std::string why = e.what();
     if (why.rfind(path + ": ", 0) == 0) why.erase(0, path.size() + 2);

@@ -128,6 +128,62 @@ TEST_F(SignalMessages, MatSubElementLargerThanItsVariableIsRefusedBeforeMatioAll
   EXPECT_NE(e.find("declares 4026531840 bytes"), std::string::npos) << e;
 }
 
+// Writes an uncompressed level-5 .mat with a struct "rec" whose field "x" holds `n` doubles.
+std::string write_mat_struct(const fs::path& p, std::size_t n) {
+  mat_t* mat = Mat_CreateVer(p.c_str(), nullptr, MAT_FT_MAT5);
+  if (mat == nullptr) return "";
+  std::vector<double> v(n, 1.0);
+  size_t dims[2] = {v.size(), 1}, one[2] = {1, 1};
+  const char* fields[] = {"x"};
+  matvar_t* s = Mat_VarCreateStruct("rec", 2, one, fields, 1);
+  Mat_VarSetStructFieldByName(s, "x", 0, Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, v.data(), 0));
+  Mat_VarWrite(mat, s, MAT_COMPRESSION_NONE);
+  Mat_VarFree(s);
+  Mat_Close(mat);
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// Overwrites the dimensions (n, 1) of the variable that has them with (d0, d1).
+bool patch_dims(std::string& bytes, std::uint32_t n, std::uint32_t d0, std::uint32_t d1) {
+  std::string was = {5, 0, 0, 0, 8, 0, 0, 0};
+  put32(was, n), put32(was, 1);
+  const std::size_t at = bytes.find(was);
+  if (at == std::string::npos) return false;
+  std::string now;
+  put32(now, d0), put32(now, d1);
+  bytes.replace(at + 8, 8, now);
+  return true;
+}
+
+// Dimensions that declare more elements than the variable's bytes can carry: a struct field of
+// 2e17 elements in 56 bytes made matio ask for 4.5e17 bytes (fuzz_signal_file), and a top-level
+// vector declaring 100 000 doubles in 800 bytes was read by its declared size. Both are refused,
+// with the byte and the sizes, before matio allocates. (The file's other variables still read:
+// SignalFiles.Issue13MatDimensionsThatOverflowAreDamage.)
+TEST_F(SignalMessages, MatDimensionsBeyondTheVariablesBytesAreRefusedBeforeMatioAllocates) {
+  const fs::path field = dir_ / "field.mat";
+  std::string bytes = write_mat_struct(field, 100);
+  ASSERT_GT(bytes.size(), 200u);
+  ReadOptions o;
+  o.variable = "rec.x";
+  EXPECT_EQ(error_of(field, o), "") << "the intact struct reads";
+  ASSERT_TRUE(patch_dims(bytes, 100, 0x0e3e8000u, 0x38000000u));
+  const fs::path huge = dir_ / "huge-field.mat";
+  std::ofstream(huge, std::ios::binary) << bytes;
+  const std::string ef = error_of(huge, o);
+  EXPECT_EQ(ef.rfind(huge.string() + ": variable 'rec' is damaged: a variable in it at byte ", 0), 0u) << ef;
+  EXPECT_NE(ef.find(" declares 224524672438370304 elements in 848 bytes"), std::string::npos) << ef;
+
+  const fs::path top = dir_ / "x.mat";
+  std::string vector = write_mat(top, 100);
+  ASSERT_TRUE(patch_dims(vector, 100, 100000, 1));
+  const fs::path longer = dir_ / "longer.mat";
+  std::ofstream(longer, std::ios::binary) << vector;
+  const std::string el = error_of(longer);
+  EXPECT_NE(el.find(": variable 'x' is damaged: it declares 100000 elements in "), std::string::npos) << el;
+}
+
 // Raw float32 is read by the file's size: a FIFO has none, and file_size's bare "filesystem
 // error" reached torsion-analyze's user as an internal error.
 TEST_F(SignalMessages, RawFromAFifoSaysItIsNotARegularFile) {
