@@ -9,8 +9,13 @@ beyond what it measures.
       run and others joining and leaving; RSS over time, loss, p99 latency window end -> subscriber.
   scale.py fleet    --build B [--daemons 16] [--channels 4] [--subscribers 4] [--seconds 120]
       many daemons, each with its own node name, on one domain; discovery time, CPU per daemon, loss.
-  scale.py channels --build B [--counts 8,16,32,64] [--seconds 60] [--cpu 0]
+  scale.py channels --build B [--counts 8,16,32,64] [--seconds 60] [--cpu 0] [--source counter_card]
       one daemon pinned to one core with N channels at the paper's rate: p99 latency and drops per N.
+
+--source picks what feeds the channels: `simulator` (the default: the virtual gearbox and its
+virtual encoder run inside the daemon, so their cost is in the daemon's CPU) or `counter_card`
+(every channel replays, in real time and looped, one recorded counter-card file of the virtual
+gearbox's encoder edges: the daemon's work is then what it is on a rig, reading a card's records).
 
 Every run is inside a private network namespace (re-executed under `unshare -n` with lo up), and
 every participant uses the embedded loopback profile. Loss is counted as the windows a channel's
@@ -18,9 +23,12 @@ Status says it published (`windows`) that the subscriber never received, beyond 
 reports as skipped or dropped.
 """
 import argparse
+import binascii
+import csv
 import json
 import os
 import signal
+import struct
 import subprocess
 import sys
 import tempfile
@@ -41,18 +49,50 @@ def reexec_in_netns():
     return subprocess.run(cmd).returncode
 
 
-def daemon_config(build, node, partition, channels, speed, state_dir, loop_s=20.0):
-    """configs/torsiond.json with `channels` simulator sources (each replaying a loop of the model,
-    so the model's cost stays out of the measurement) and channels named <node>-ch0.. (the
-    indicators' key is the channel name alone: rigs sharing a partition need distinct names)."""
+def counter_file(build, work, seconds=20.0):
+    """A counter-card record file (docs/counter-card-format.md, kind 2: tick differences) of the
+    healthy virtual gearbox's encoder edges, from torsion-sim --edges."""
+    edges, out = os.path.join(work, "edges.csv"), os.path.join(work, "edges.tcnt")
+    subprocess.run([os.path.join(build, "tools", "torsion-sim", "torsion-sim"), "--fault", "none", "--seconds",
+                    str(seconds), "--edges", edges, "--no-progress"], check=True, stdout=subprocess.DEVNULL)
+    lines, clock = 5000, 80000000
+    with open(edges) as f, open(out, "wb") as o:
+        first = f.readline()  # "# lines_per_rev=5000 counter_clock_hz=80000000"
+        for word in first.split():
+            if word.startswith("lines_per_rev="):
+                lines = int(word.split("=")[1])
+            if word.startswith("counter_clock_hz="):
+                clock = int(float(word.split("=")[1]))
+        o.write(b"TCNT" + struct.pack("<HHIIqII", 1, 32, clock, lines, 0, 1, 0))
+        for row in csv.DictReader(f):
+            body = struct.pack("<BBHIIH", 0xA5, 2, 0, int(row["edge_index"]) & 0xFFFFFFFF, int(row["ticks"]), 0)
+            o.write(body + struct.pack("<H", binascii.crc_hqx(body, 0xFFFF)))  # CRC-16/CCITT-FALSE
+    os.remove(edges)
+    return out
+
+
+def source_config(kind, i, speed, loop_s, counter_path):
+    if kind == "counter_card":
+        return {"name": "card%d" % i, "plugin": "counter_card",
+                "options": {"path": counter_path, "mode": "file", "kind": "ticks", "replay": "realtime", "loop": True}}
+    return None
+
+
+def daemon_config(build, node, partition, channels, speed, state_dir, loop_s=20.0, source="simulator",
+                  counter_path=None):
+    """configs/torsiond.json with `channels` sources and channels named <node>-ch0.. (the
+    indicators' key is the channel name alone: rigs sharing a partition need distinct names).
+    Simulator sources replay a loop of the model, so the model's own cost stays out; counter-card
+    sources replay `counter_path` (speed 1 only)."""
     with open(os.path.join(ROOT, "configs", "torsiond.json")) as f:
         doc = json.load(f)
     src0, ch0 = doc["sources"][0], doc["channels"][0]
     doc["sources"], doc["channels"] = [], []
     for i in range(channels):
-        src = json.loads(json.dumps(src0))
-        src["name"] = "sim%d" % i
-        src["options"].update({"faults": [], "seed": 7 + i, "speed_factor": speed, "loop_s": loop_s})
+        src = source_config(source, i, speed, loop_s, counter_path) or json.loads(json.dumps(src0))
+        if source == "simulator":
+            src["name"] = "sim%d" % i
+            src["options"].update({"faults": [], "seed": 7 + i, "speed_factor": speed, "loop_s": loop_s})
         ch = json.loads(json.dumps(ch0))
         ch["name"], ch["source"] = "%s-ch%d" % (node, i), src["name"]
         doc["sources"].append(src)
@@ -100,12 +140,13 @@ class Proc:
                 self.popen.wait()
 
 
-def start_daemon(args, work, node, partition, channels, speed, cpu=None):
+def start_daemon(args, work, node, partition, channels, speed, cpu=None, source="simulator", counter_path=None):
     state = os.path.join(work, node + "-state")
     os.makedirs(state, exist_ok=True)
     path = os.path.join(work, node + ".json")
     with open(path, "w") as f:
-        json.dump(daemon_config(args.build, node, partition, channels, speed, state), f)
+        json.dump(daemon_config(args.build, node, partition, channels, speed, state, source=source,
+                                counter_path=counter_path), f)
     return Proc([os.path.join(args.build, "daemon", "app", "torsiond"), "--config", path, "--log-level", "warn"],
                 subprocess.DEVNULL, cpu)
 
@@ -266,13 +307,15 @@ def fleet(args, work):
 
 def channels(args, work):
     results = []
+    counter_path = counter_file(args.build, work) if args.source == "counter_card" else None
     for n in [int(x) for x in args.counts.split(",")]:
         partition = "scale%d" % n
-        daemon = start_daemon(args, work, "scale%d" % n, partition, n, 1.0, cpu=args.cpu)
+        daemon = start_daemon(args, work, "scale%d" % n, partition, n, 1.0, cpu=args.cpu, source=args.source,
+                              counter_path=counter_path)
         sub, out = start_sub(args, work, "scale%d-ind" % n, partition, "indicators")
         status_sub, status_out = start_sub(args, work, "scale%d-status" % n, partition, "status")
-        time.sleep(15)  # start-up and the first windows: not measured
-        cpu0, t0 = daemon.cpu_s(), time.monotonic()
+        time.sleep(args.warmup)  # start-up: every channel fits its LP model and MED filter once
+        cpu0, t0, t0_ns = daemon.cpu_s(), time.monotonic(), time.time_ns()
         time.sleep(args.seconds)
         cpu1, dt = daemon.cpu_s(), time.monotonic() - t0
         for p in (sub, status_sub):
@@ -281,18 +324,24 @@ def channels(args, work):
         ind = [s for s in read_jsonl(out)]
         st = read_jsonl(status_out)
         _, lost = loss_report(ind, st)
-        lat, _ = latencies_ms(ind)
+        # Latency of the windows that ended in the measured span; the start-up's are apart.
+        lat, _ = latencies_ms([s for s in ind if s.get("window_end_ns", 0) >= t0_ns], skip_first=0)
+        startup, _ = latencies_ms([s for s in ind if 0 < s.get("window_end_ns", 0) < t0_ns], skip_first=0)
         final = {}
         for s in st:
             for c in s.get("channels", []):
                 final[c["name"]] = c
         results.append({"channels": n, "cpu_core_percent": round(100 * (cpu1 - cpu0) / dt, 1),
                         "p50_ms": percentile(lat, 0.5), "p99_ms": percentile(lat, 0.99),
+                        "max_ms": max(lat) if lat else None, "windows_measured": len(lat),
+                        "startup_max_ms": max(startup) if startup else None,
                         "windows_received": len(ind), "missing_windows": lost,
                         "windows_skipped": sum(c["windows_skipped"] for c in final.values()),
                         "ring_drops": sum(sum(c["drops"].values()) for c in final.values())})
         print(json.dumps(results[-1]), file=sys.stderr, flush=True)
-    return {"run": "channels", "pinned_cpu": args.cpu, "measured_s": args.seconds, "results": results}
+    return {"run": "channels", "source": args.source, "pinned_cpu": args.cpu, "warmup_s": args.warmup,
+            "measured_s": args.seconds,
+            "results": results}
 
 
 def main():
@@ -307,6 +356,8 @@ def main():
     p.add_argument("--seconds", type=float, default=None)
     p.add_argument("--counts", default="8,16,32,64")
     p.add_argument("--cpu", type=int, default=0)
+    p.add_argument("--source", choices=("simulator", "counter_card"), default="simulator")
+    p.add_argument("--warmup", type=float, default=15.0, help="channels: seconds before the measured span")
     args = p.parse_args()
     args.build = os.path.abspath(args.build)
     if not os.access(os.path.join(args.build, "daemon", "app", "torsiond"), os.X_OK):

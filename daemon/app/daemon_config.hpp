@@ -48,7 +48,7 @@ enum class ChannelInput {
 
 // Limits that keep names usable as thread names, DDS keys and file-name parts.
 inline constexpr std::size_t kMaxNameLength = 32;
-inline constexpr std::size_t kMaxSources = 16;
+inline constexpr std::size_t kMaxSources = 64;
 inline constexpr std::size_t kMaxChannels = 64;
 inline constexpr int kMaxSourceChannel = 255;
 

@@ -40,6 +40,8 @@ ChannelAnalysis::ChannelAnalysis(std::size_t index, const ChannelSpec& spec, con
       sample_rate_hz_ = sample_rate_hz;
     }
     scheduler_.emplace(spec.window, samples_per_rev_);
+    scheduler_->set_stagger(static_cast<std::size_t>(
+        std::llround(std::clamp(spec.window_phase, 0.0, 1.0) * static_cast<double>(scheduler_->hop_samples()))));
   } catch (const std::exception& e) {
     throw std::invalid_argument(where + ": " + e.what());
   }
@@ -72,10 +74,27 @@ void ChannelAnalysis::start() {
     name_thread(name_);
     while (!stop_.load(std::memory_order_relaxed)) {
       bump(heartbeat_);
-      if (step() == 0) std::this_thread::sleep_for(timing_.idle_sleep);
+      if (step() == 0) std::this_thread::sleep_for(idle_wait());
     }
     running_.store(false);
   });
+}
+
+// How long to sleep with the ring empty. Polling every idle_sleep (1 ms) costs a wake-up a
+// millisecond per channel, which on 64 channels was most of a core: so while the next window is
+// still far off, the thread sleeps for most of the time its samples need to arrive at the
+// measured input rate (each wake-up then takes what came), capped at kMaxIdleWait so that a
+// stop or a speed-up is seen soon, and polls again every idle_sleep over the last kPollAhead.
+// An encoder channel's IAS samples come one per edge, as its input does.
+std::chrono::microseconds ChannelAnalysis::idle_wait() const noexcept {
+  constexpr double kPollAhead_s = 0.005;
+  constexpr std::chrono::microseconds kMaxIdleWait{50'000};
+  const double rate = link_.input_rate_hz.load(std::memory_order_relaxed);
+  if (!(rate > 0.0)) return timing_.idle_sleep;
+  const double due_s = static_cast<double>(scheduler_->samples_to_next_window()) / rate;
+  const double wait_s = std::min(0.8 * due_s, due_s - kPollAhead_s);
+  if (!(wait_s * 1e6 > static_cast<double>(timing_.idle_sleep.count()))) return timing_.idle_sleep;
+  return std::min(kMaxIdleWait, std::chrono::microseconds(static_cast<std::int64_t>(wait_s * 1e6)));
 }
 
 void ChannelAnalysis::join() noexcept {

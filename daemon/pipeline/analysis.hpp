@@ -54,6 +54,7 @@ class ChannelAnalysis {
   void to_ias(const io::Sample& s, std::int64_t popped_steady_ns) noexcept;
   void window_ready(std::int64_t popped_steady_ns) noexcept;
   void publish_scheduler_stats() noexcept;
+  [[nodiscard]] std::chrono::microseconds idle_wait() const noexcept;
 
   std::size_t index_;
   std::string name_;

@@ -33,6 +33,7 @@ PipelineConfig from_daemon_config(const app::DaemonConfig& cfg) {
       if (cfg.sources[s].name == c.source) ch.source = s;
     ch.source_channel = static_cast<std::uint32_t>(c.source_channel);
     ch.input = c.input == app::ChannelInput::kIas ? ChannelInput::ias : ChannelInput::encoder_ticks;
+    ch.window_phase = static_cast<double>(i) / static_cast<double>(cfg.channels.size());
     out.channels.push_back(std::move(ch));
   }
   return out;

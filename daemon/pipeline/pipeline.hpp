@@ -53,7 +53,7 @@ class Pipeline {
   // after Timing::stop_grace), then analysis. Idempotent. Records already in the result ring stay.
   void stop() noexcept;
 
-  // Advances while every analysis thread cycles (each loops at least every idle_sleep, data or
+  // Advances while every analysis thread cycles (each loops at least every 50 ms, data or
   // not), so a wedged analysis thread stops it; a silent source does not (it shows as stalled in
   // status()). With no channels: the acquisition threads' loop count.
   [[nodiscard]] std::uint64_t progress() const noexcept;

@@ -38,6 +38,10 @@ struct ChannelSpec : app::ChannelProcessing {
   ChannelInput input = ChannelInput::encoder_ticks;
   std::string pointer;             // "/channels/N", for messages
   std::string state_dir;           // where its taught baseline persists (baseline_store.hpp); "" = nowhere
+  // Fraction of a hop [0, 1) by which this channel's windows are held back (WindowScheduler::
+  // set_stagger): channel c of N gets c / N, so N channels fed at one rate complete their
+  // windows one after another instead of all at once (docs/operations.md, "Capacity").
+  double window_phase = 0.0;
 };
 
 struct Timing {

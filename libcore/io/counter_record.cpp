@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "io/counter_record.hpp"
 
+#include <array>
 #include <cstring>
 
 #include "io/can_bytes.hpp"
@@ -10,14 +11,25 @@ namespace {
 constexpr std::uint8_t kMagic[4] = {'T', 'C', 'N', 'T'};
 }  // namespace
 
-std::uint16_t crc16_ccitt(std::span<const std::uint8_t> bytes) noexcept {
-  // CRC-16/CCITT-FALSE: poly 0x1021, init 0xFFFF, no reflection, no final xor.
-  std::uint16_t crc = 0xFFFF;
-  for (std::uint8_t b : bytes) {
-    crc = static_cast<std::uint16_t>(crc ^ (static_cast<std::uint16_t>(b) << 8));
-    for (int i = 0; i < 8; ++i)
-      crc = static_cast<std::uint16_t>((crc & 0x8000) ? (crc << 1) ^ 0x1021 : crc << 1);
+// CRC-16/CCITT-FALSE: poly 0x1021, init 0xFFFF, no reflection, no final xor. One table lookup a
+// byte: every record of a card's stream is checked, and bit by bit it was a sixth of the host's
+// time on a 32-channel daemon.
+namespace {
+constexpr std::array<std::uint16_t, 256> make_crc16_table() noexcept {
+  std::array<std::uint16_t, 256> t{};
+  for (unsigned v = 0; v < 256; ++v) {
+    auto crc = static_cast<std::uint16_t>(v << 8);
+    for (int i = 0; i < 8; ++i) crc = static_cast<std::uint16_t>((crc & 0x8000) ? (crc << 1) ^ 0x1021 : crc << 1);
+    t[v] = crc;
   }
+  return t;
+}
+constexpr std::array<std::uint16_t, 256> kCrc16Table = make_crc16_table();
+}  // namespace
+
+std::uint16_t crc16_ccitt(std::span<const std::uint8_t> bytes) noexcept {
+  std::uint16_t crc = 0xFFFF;
+  for (std::uint8_t b : bytes) crc = static_cast<std::uint16_t>((crc << 8) ^ kCrc16Table[((crc >> 8) ^ b) & 0xFF]);
   return crc;
 }
 

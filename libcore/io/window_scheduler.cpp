@@ -79,7 +79,18 @@ void WindowScheduler::restart_after_defect() noexcept {
     stats_.samples_discarded += fill_;
   }
   fill_ = 0;
+  to_drop_ = stagger_;
   last_gap_pos_ = last_bad_pos_ = last_disorder_pos_ = -1;
+}
+
+std::size_t WindowScheduler::samples_to_next_window() const noexcept {
+  const std::size_t fill = shift_pending_ ? length_ - hop_ : fill_;
+  return to_drop_ + (length_ - fill);
+}
+
+void WindowScheduler::set_stagger(std::size_t samples) noexcept {
+  stagger_ = std::min(samples, hop_ - 1);
+  if (fill_ == 0) to_drop_ = stagger_;
 }
 
 void WindowScheduler::reset() noexcept {
@@ -119,6 +130,11 @@ bool WindowScheduler::push(const Sample& s) noexcept {
       ++stats_.samples_discarded;
       return false;
     }
+  }
+  if (to_drop_ > 0 && fill_ == 0) {
+    --to_drop_;
+    ++stats_.samples_discarded;
+    return false;
   }
   const std::size_t pos = fill_;
   values_[pos] = static_cast<float>(s.value);

@@ -101,6 +101,16 @@ class WindowScheduler {
   // Drops the partial window (counted as skipped when non-empty); the next sample starts fresh.
   void reset() noexcept;
 
+  // Holds the windows back by `samples` (clamped below one hop): that many samples are discarded
+  // (samples_discarded) at the start of the stream and after every restart, so the windows end
+  // that much later. A daemon analysing many channels staggers them this way, so that channels
+  // fed at one rate do not all complete a window at the same moment and queue on the cores.
+  void set_stagger(std::size_t samples) noexcept;
+
+  // Samples still to push before the next window completes (stagger and hop included), if none
+  // is lost or bad on the way.
+  [[nodiscard]] std::size_t samples_to_next_window() const noexcept;
+
   [[nodiscard]] std::size_t length_samples() const noexcept { return length_; }
   [[nodiscard]] std::size_t hop_samples() const noexcept { return hop_; }
   [[nodiscard]] const WindowStats& stats() const noexcept { return stats_; }
@@ -117,6 +127,8 @@ class WindowScheduler {
   std::vector<std::uint64_t> index_;   // Sample::index per buffered value
   std::vector<std::int64_t> time_ns_;  // Sample::timestamp_ns per buffered value
   std::size_t fill_ = 0;
+  std::size_t stagger_ = 0;  // set_stagger()
+  std::size_t to_drop_ = 0;  // samples still to discard before this run's first window starts
   bool shift_pending_ = false;
   bool have_last_ = false;
   std::uint64_t last_index_ = 0;

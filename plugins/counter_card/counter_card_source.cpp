@@ -87,7 +87,10 @@ class CounterCardSource final : public source::Source {
       source::ChannelInfo c;
       c.name = "counter" + std::to_string(i);
       c.kind = opt_.kind == io::CounterKind::latch ? TORSION_CHANNEL_ENCODER_LATCH : TORSION_CHANNEL_ENCODER_TICKS;
-      c.clock = opt_.mode == Mode::device ? TORSION_CLOCK_MONOTONIC : TORSION_CLOCK_SOURCE;
+      // A real-time replay stamps its records at the moment they are due (CLOCK_MONOTONIC), as
+      // the simulator does: the host then measures latency from when an edge happened, not from
+      // when the first record happened to be read.
+      c.clock = opt_.mode == Mode::device || paced() ? TORSION_CLOCK_MONOTONIC : TORSION_CLOCK_SOURCE;
       c.counter_clock_hz = opt_.counter_clock_hz;
       c.lines_per_rev = opt_.lines_per_rev;
       channels_.push_back(c);
@@ -121,6 +124,10 @@ class CounterCardSource final : public source::Source {
   source::ReadStatus read(std::span<torsion_sample> out, std::size_t& count, std::chrono::milliseconds timeout) override {
     const auto deadline = Clock::now() + timeout;
     count = 0;
+    if (paced()) {  // one block per kReplayBlock, as a card's driver hands over its DMA buffer
+      if (Clock::now() < next_block_) std::this_thread::sleep_until(std::min(next_block_, deadline));
+      next_block_ = Clock::now() + kReplayBlock;
+    }
     for (;;) {
       if (head_ == tail_ && !eof_) fill(deadline);
       const std::int64_t now_rel_ns =
@@ -134,7 +141,9 @@ class CounterCardSource final : public source::Source {
       if (count > 0) return source::ReadStatus::ok;
       if (eof_ && head_ == tail_) return source::ReadStatus::end_of_stream;
       if (Clock::now() >= deadline) return source::ReadStatus::timeout;
-      if (head_ < tail_ && paced()) std::this_thread::sleep_for(std::chrono::microseconds(200));
+      if (head_ < tail_ && paced())  // the next record is not due yet: sleep until it is
+        std::this_thread::sleep_until(std::min(deadline, t0_ + std::chrono::nanoseconds(static_cast<std::int64_t>(
+                                                                   pending_[head_].timestamp_ns - first_ts_))));
     }
   }
 
@@ -147,6 +156,17 @@ class CounterCardSource final : public source::Source {
   struct Time { bool have = false; std::uint32_t last_latch = 0; std::uint64_t ticks = 0; };
 
   bool paced() const noexcept { return opt_.mode == Mode::file && opt_.replay == Replay::realtime; }
+
+  // A real-time replay delivers what is due once a millisecond: waking for every edge (every
+  // 45 us at the paper's rate) cost the host more than the analysis of the channel did.
+  static constexpr std::chrono::milliseconds kReplayBlock{1};
+  Clock::time_point next_block_{};
+  // File time 0 on the host's clock: the start of a real-time replay; 0 for a fast one (its own clock).
+  std::uint64_t replay_anchor_ns() const noexcept {
+    return paced() ? static_cast<std::uint64_t>(
+                         std::chrono::duration_cast<std::chrono::nanoseconds>(t0_.time_since_epoch()).count())
+                   : 0;
+  }
 
   void read_file_header(config::ObjectReader& r) {
     const int fd = ::open(opt_.path.c_str(), O_RDONLY | O_CLOEXEC);
@@ -213,7 +233,7 @@ class CounterCardSource final : public source::Source {
           // Counter time and sequence restart in the file: continue both without a jump.
           for (auto& t : time_) t = Time{};
           for (auto& q : seq_) q.rebase = q.have;
-          loop_base_ns_ = last_ts_ + 1;
+          loop_base_ns_ = last_rel_ns_ + 1;
           return;
         }
         eof_ = true;
@@ -279,10 +299,10 @@ class CounterCardSource final : public source::Source {
     if (opt_.mode == Mode::device) {
       ts = static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count());
     } else {
-      ts = loop_base_ns_ + static_cast<std::uint64_t>(static_cast<double>(t.ticks) / opt_.counter_clock_hz * 1e9);
+      last_rel_ns_ = loop_base_ns_ + static_cast<std::uint64_t>(static_cast<double>(t.ticks) / opt_.counter_clock_hz * 1e9);
+      ts = replay_anchor_ns() + last_rel_ns_;
       if (!have_first_) { first_ts_ = ts; have_first_ = true; }
     }
-    last_ts_ = ts;
     std::uint32_t flags = 0;
     if ((rec.flags & io::kCounterGap) != 0U) flags |= TORSION_SAMPLE_GAP_BEFORE;
     if ((rec.flags & io::kCounterOverflow) != 0U) flags |= TORSION_SAMPLE_SATURATED;
@@ -307,7 +327,7 @@ class CounterCardSource final : public source::Source {
   std::vector<Time> time_;
   Clock::time_point t0_;
   bool have_first_ = false;
-  std::uint64_t first_ts_ = 0, last_ts_ = 0, loop_base_ns_ = 0;
+  std::uint64_t first_ts_ = 0, loop_base_ns_ = 0, last_rel_ns_ = 0;  // last_rel_ns_: file time of the last record
 };
 
 }  // namespace

@@ -200,7 +200,7 @@ TEST(DaemonConfig, EmptyAndOversizedLists) {
     sources.push_back(s);
   }
   doc["sources"] = sources;
-  EXPECT_TRUE(has_problem(problems_of(doc), "/sources", "at most 16"));
+  EXPECT_TRUE(has_problem(problems_of(doc), "/sources", "at most 64"));
 }
 
 TEST(DaemonConfig, EnumsListTheirChoices) {

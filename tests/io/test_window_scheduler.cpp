@@ -100,6 +100,42 @@ TEST(WindowScheduler, SkipPolicyDropsWindowsHoldingAGapAndRestarts) {
   for (const auto& i : e.info) EXPECT_EQ(i.flags, 0u);
 }
 
+// A staggered channel's windows start `stagger` samples later, at the start and again after a
+// restart, and the stagger stays below one hop (the daemon spreads N channels over a hop).
+TEST(WindowScheduler, StaggerHoldsTheWindowsBackAtTheStartAndAfterARestart) {
+  WindowScheduler ws({100, 50, WindowUnit::samples, GapPolicy::skip});
+  ws.set_stagger(20);
+  EXPECT_EQ(ws.samples_to_next_window(), 120u);  // what an idle analysis thread waits for
+  {
+    WindowScheduler probe({100, 50, WindowUnit::samples, GapPolicy::skip});
+    probe.set_stagger(20);
+    std::size_t pushed = 0;
+    for (const Sample& x : stream(0, 120)) {
+      ++pushed;
+      if (probe.push(x)) break;
+      EXPECT_EQ(probe.samples_to_next_window(), 120u - pushed);
+    }
+    EXPECT_EQ(pushed, 120u);
+    EXPECT_EQ(probe.samples_to_next_window(), 50u);  // one hop after a window
+  }
+  auto in = stream(0, 230);
+  const auto tail = stream(240, 600);  // samples 230..239 lost
+  in.insert(in.end(), tail.begin(), tail.end());
+  const auto e = run(ws, in);
+  std::vector<std::uint64_t> starts;
+  for (const auto& i : e.info) starts.push_back(i.first_index);
+  const std::vector<std::uint64_t> expect{20, 70, 120, 260, 310, 360, 410, 460};
+  EXPECT_EQ(starts, expect);
+  // 20 held back at the start, 20 after the restart, and the 60 under way at the gap.
+  EXPECT_EQ(ws.stats().samples_discarded, 20u + 20u + 60u);
+
+  WindowScheduler wide({100, 50, WindowUnit::samples, GapPolicy::skip});
+  wide.set_stagger(500);  // clamped to hop - 1
+  const auto w = run(wide, stream(0, 200));
+  ASSERT_FALSE(w.info.empty());
+  EXPECT_EQ(w.info.front().first_index, 49u);
+}
+
 TEST(WindowScheduler, SkipPolicyDiscardsBadSamples) {
   WindowScheduler ws({100, 100, WindowUnit::samples, GapPolicy::skip});
   auto in = stream(0, 400);

@@ -250,6 +250,13 @@ TEST(CounterCardPlugin, ReplaysACountFileFastAndInRealTime) {
     EXPECT_EQ(v.size(), 800U);
     EXPECT_GT(wall, 0.17);
     EXPECT_LT(wall, 0.6);
+    // Stamped on the host's monotonic clock when each record fell due, so the host's latency
+    // figures start at the edge, and spaced by the counter's own time base.
+    EXPECT_EQ(s.channels()[0].clock, TORSION_CLOCK_MONOTONIC);
+    const auto now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                            std::chrono::steady_clock::now().time_since_epoch()).count();
+    EXPECT_LT(std::abs(static_cast<double>(static_cast<std::int64_t>(v.back().timestamp_ns) - now_ns)), 0.1e9);
+    EXPECT_EQ(v.back().timestamp_ns - v.front().timestamp_ns, 799ULL * 18000ULL * 1000ULL / 80ULL);
   }
   try {
     (void)make("counter_card", {{"path", (dir / "absent").string()}});
