@@ -9,13 +9,14 @@ beyond what it measures.
       run and others joining and leaving; RSS over time, loss, p99 latency window end -> subscriber.
   scale.py fleet    --build B [--daemons 16] [--channels 4] [--subscribers 4] [--seconds 120]
       many daemons, each with its own node name, on one domain; discovery time, CPU per daemon, loss.
-  scale.py channels --build B [--counts 8,16,32,64] [--seconds 60] [--cpu 0] [--source counter_card]
+  scale.py channels --build B [--counts 8,16,32,64] [--seconds 60] [--warmup 15] [--cpu 0]
       one daemon pinned to one core with N channels at the paper's rate: p99 latency and drops per N.
 
---source picks what feeds the channels: `simulator` (the default: the virtual gearbox and its
-virtual encoder run inside the daemon, so their cost is in the daemon's CPU) or `counter_card`
-(every channel replays, in real time and looped, one recorded counter-card file of the virtual
-gearbox's encoder edges: the daemon's work is then what it is on a rig, reading a card's records).
+--source picks what feeds the channels: `counter_card` (the default: every channel replays, in
+real time at `speed` and looped, one recorded counter-card file of the healthy virtual gearbox's
+encoder edges, so the daemon's work is what it is on a rig reading a card's records) or
+`simulator` (the virtual gearbox and its virtual encoder run inside the daemon, so their cost
+is in the daemon's CPU too: about 3 % of a core per channel at 1x on the development VM).
 
 Every run is inside a private network namespace (re-executed under `unshare -n` with lo up), and
 every participant uses the embedded loopback profile. Loss is counted as the windows a channel's
@@ -74,7 +75,8 @@ def counter_file(build, work, seconds=20.0):
 def source_config(kind, i, speed, loop_s, counter_path):
     if kind == "counter_card":
         return {"name": "card%d" % i, "plugin": "counter_card",
-                "options": {"path": counter_path, "mode": "file", "kind": "ticks", "replay": "realtime", "loop": True}}
+                "options": {"path": counter_path, "mode": "file", "kind": "ticks", "replay": "realtime", "loop": True,
+                            "speed_factor": speed}}
     return None
 
 
@@ -83,7 +85,7 @@ def daemon_config(build, node, partition, channels, speed, state_dir, loop_s=20.
     """configs/torsiond.json with `channels` sources and channels named <node>-ch0.. (the
     indicators' key is the channel name alone: rigs sharing a partition need distinct names).
     Simulator sources replay a loop of the model, so the model's own cost stays out; counter-card
-    sources replay `counter_path` (speed 1 only)."""
+    sources replay `counter_path`."""
     with open(os.path.join(ROOT, "configs", "torsiond.json")) as f:
         doc = json.load(f)
     src0, ch0 = doc["sources"][0], doc["channels"][0]
@@ -216,7 +218,9 @@ def latencies_ms(indicators, skip_first=3):
 
 def soak(args, work):
     partition = "soak"
-    daemon = start_daemon(args, work, "soak", partition, args.channels, args.speed)
+    counter_path = counter_file(args.build, work) if args.source == "counter_card" else None
+    daemon = start_daemon(args, work, "soak", partition, args.channels, args.speed, source=args.source,
+                          counter_path=counter_path)
     main_sub, main_out = start_sub(args, work, "indicators", partition, "indicators")
     status_sub, status_out = start_sub(args, work, "status", partition, "status")
     rss, churned, stop = [], [0], threading.Event()
@@ -241,7 +245,8 @@ def soak(args, work):
     loss, lost = loss_report(ind, st)
     lat, startup_max = latencies_ms(ind)
     steady = [r["rss_kib"] for r in rss if r["t_s"] >= 60 and r["rss_kib"]]
-    return {"run": "soak", "minutes": args.minutes, "channels": args.channels, "speed_factor": args.speed,
+    return {"run": "soak", "source": args.source, "minutes": args.minutes, "channels": args.channels,
+            "speed_factor": args.speed,
             "windows_received": len(ind), "subscribers_churned": churned[0],
             "latency_ms_window_end_to_subscriber": {"p50": percentile(lat, 0.5), "p99": percentile(lat, 0.99),
                                                    "max": max(lat) if lat else None,
@@ -272,7 +277,9 @@ def discovery_time_s(args, partition, expected_nodes):
 def fleet(args, work):
     partition = "fleet"
     t_start = time.monotonic()
-    daemons = [start_daemon(args, work, "rig%02d" % i, partition, args.channels, 1.0) for i in range(args.daemons)]
+    counter_path = counter_file(args.build, work) if args.source == "counter_card" else None
+    daemons = [start_daemon(args, work, "rig%02d" % i, partition, args.channels, 1.0, source=args.source,
+                            counter_path=counter_path) for i in range(args.daemons)]
     first_all, nodes_seen = discovery_time_s(args, partition, args.daemons)
     subs = [start_sub(args, work, "fleet-sub%d" % i, partition, "indicators") for i in range(args.subscribers)]
     status_sub, status_out = start_sub(args, work, "fleet-status", partition, "status")
@@ -295,7 +302,7 @@ def fleet(args, work):
         lat, _ = latencies_ms(ind)
         per_sub.append({"windows_received": len(ind), "missing_windows": lost, "p99_ms": percentile(lat, 0.99)})
     cpu_pct = [round(100 * (b - a) / args.seconds, 1) for a, b in zip(cpu0, cpu1) if a is not None and b is not None]
-    return {"run": "fleet", "daemons": args.daemons, "channels_each": args.channels,
+    return {"run": "fleet", "source": args.source, "daemons": args.daemons, "channels_each": args.channels,
             "subscribers": args.subscribers, "measured_s": args.seconds,
             "discovery_s_from_fleet_start": first_all, "nodes_seen": nodes_seen,
             "discovery_s_new_subscriber_on_running_fleet": late_join,
@@ -356,7 +363,7 @@ def main():
     p.add_argument("--seconds", type=float, default=None)
     p.add_argument("--counts", default="8,16,32,64")
     p.add_argument("--cpu", type=int, default=0)
-    p.add_argument("--source", choices=("simulator", "counter_card"), default="simulator")
+    p.add_argument("--source", choices=("simulator", "counter_card"), default="counter_card")
     p.add_argument("--warmup", type=float, default=15.0, help="channels: seconds before the measured span")
     args = p.parse_args()
     args.build = os.path.abspath(args.build)

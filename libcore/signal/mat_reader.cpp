@@ -324,9 +324,17 @@ Mat5Layout mat5_layout(const std::string& path) {
   while (at + 8 <= size) {
     unsigned char tag[8];
     f.seekg(static_cast<std::streamoff>(at));
-    if (!f.read(reinterpret_cast<char*>(tag), sizeof tag)) return Mat5Layout{};
+    // A tag that cannot be read, or a packed small element at the top level: not a layout this
+    // walk knows, so nothing is said about truncation; the variables already walked keep what
+    // was found in them (matio still reads them).
+    const auto unknown = [&l] {
+      l.whole = 0;
+      l.missing = 0;
+      return l;
+    };
+    if (!f.read(reinterpret_cast<char*>(tag), sizeof tag)) return unknown();
     const std::uint32_t type = u32(tag);
-    if ((type >> 16) != 0) return Mat5Layout{};  // a packed small element at the top: not a layout we know
+    if ((type >> 16) != 0) return unknown();
     const std::uint64_t end = at + 8 + u32(tag + 4);
     Mat5Damage d;
     if (type == kMiMatrix) d = Mat5MatrixCheck(f, size, u32).check(at + 8, end, 0);

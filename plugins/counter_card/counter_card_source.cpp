@@ -17,6 +17,9 @@
 //     "kind": "latch",               // latch | ticks: what the records carry (checked per record)
 //     "lines_per_rev": 5000, "counter_clock_hz": 80e6,   // declared to the host; a header overrides
 //     "replay": "realtime",          // file mode: realtime | fast
+//     "speed_factor": 1,             // file mode: play the recording k times faster, as if the
+//                                    //   shaft turned k times faster (the counter clock declared
+//                                    //   to the host, and the pacing, are k x f_counter)
 //     "loop": false }                // file mode: start again at the end (sequence continued)
 // Channel i is named "counter<i>"; sample values are the record's u32 value, sequence the
 // record's u32 sequence unwrapped to 64 bits; kCounterGap → GAP_BEFORE, kCounterOverflow → SATURATED.
@@ -54,6 +57,7 @@ struct Options {
   std::uint32_t lines_per_rev = 5000;
   double counter_clock_hz = 80e6;
   Replay replay = Replay::realtime;
+  double speed_factor = 1.0;
   bool loop = false;
 };
 
@@ -67,7 +71,9 @@ void parse_options(config::ObjectReader& r, Options& o) {
   r.optional("lines_per_rev", o.lines_per_rev, Range::at_least(1));
   r.optional("counter_clock_hz", o.counter_clock_hz, Range::positive());
   r.optional_enum("replay", o.replay, {{"realtime", Replay::realtime}, {"fast", Replay::fast}});
+  r.optional("speed_factor", o.speed_factor, Range::closed(1e-3, 1e3));
   r.optional("loop", o.loop);
+  if (o.mode == Mode::device && r.has("speed_factor")) r.report("speed_factor", "only a recorded file (mode 'file') can be played faster");
   r.finish();
 }
 
@@ -91,7 +97,7 @@ class CounterCardSource final : public source::Source {
       // the simulator does: the host then measures latency from when an edge happened, not from
       // when the first record happened to be read.
       c.clock = opt_.mode == Mode::device || paced() ? TORSION_CLOCK_MONOTONIC : TORSION_CLOCK_SOURCE;
-      c.counter_clock_hz = opt_.counter_clock_hz;
+      c.counter_clock_hz = clock_hz();
       c.lines_per_rev = opt_.lines_per_rev;
       channels_.push_back(c);
     }
@@ -156,6 +162,8 @@ class CounterCardSource final : public source::Source {
   struct Time { bool have = false; std::uint32_t last_latch = 0; std::uint64_t ticks = 0; };
 
   bool paced() const noexcept { return opt_.mode == Mode::file && opt_.replay == Replay::realtime; }
+  // The counter clock as the host sees it: the card's, times the replay's speed factor.
+  double clock_hz() const noexcept { return opt_.counter_clock_hz * opt_.speed_factor; }
 
   // A real-time replay delivers what is due once a millisecond: waking for every edge (every
   // 45 us at the paper's rate) cost the host more than the analysis of the channel did.
@@ -299,7 +307,7 @@ class CounterCardSource final : public source::Source {
     if (opt_.mode == Mode::device) {
       ts = static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count());
     } else {
-      last_rel_ns_ = loop_base_ns_ + static_cast<std::uint64_t>(static_cast<double>(t.ticks) / opt_.counter_clock_hz * 1e9);
+      last_rel_ns_ = loop_base_ns_ + static_cast<std::uint64_t>(static_cast<double>(t.ticks) / clock_hz() * 1e9);
       ts = replay_anchor_ns() + last_rel_ns_;
       if (!have_first_) { first_ts_ = ts; have_first_ = true; }
     }

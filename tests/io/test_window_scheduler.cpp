@@ -44,6 +44,21 @@ std::vector<Sample> stream(std::uint64_t from, std::uint64_t to) {
   return v;
 }
 
+// Samples 0..599 with 230..239 lost.
+std::vector<Sample> stream_losing_230_to_239() {
+  auto in = stream(0, 230);
+  const auto tail = stream(240, 600);
+  in.insert(in.end(), tail.begin(), tail.end());
+  return in;
+}
+
+// The first index of every window emitted.
+std::vector<std::uint64_t> starts_of(const Emitted& e) {
+  std::vector<std::uint64_t> starts;
+  for (const auto& i : e.info) starts.push_back(i.first_index);
+  return starts;
+}
+
 }  // namespace
 
 TEST(WindowScheduler, SamplesWithHop) {
@@ -83,16 +98,11 @@ TEST(WindowScheduler, NonOverlappingAndByRevolutions) {
 
 TEST(WindowScheduler, SkipPolicyDropsWindowsHoldingAGapAndRestarts) {
   WindowScheduler ws({100, 50, WindowUnit::samples, GapPolicy::skip});
-  auto in = stream(0, 230);
-  const auto tail = stream(240, 600);  // samples 230..239 lost
-  in.insert(in.end(), tail.begin(), tail.end());
-  const auto e = run(ws, in);
+  const auto e = run(ws, stream_losing_230_to_239());
   // Before the gap: windows at 0, 50, 100 (ends 199); 150 and 200 were under way (fill 80 after
   // the shift at 199 + 30) -> 2 skipped. After: restart at 240: windows at 240, 290, … <= 500.
-  std::vector<std::uint64_t> starts;
-  for (const auto& i : e.info) starts.push_back(i.first_index);
   const std::vector<std::uint64_t> expect{0, 50, 100, 240, 290, 340, 390, 440, 490};
-  EXPECT_EQ(starts, expect);
+  EXPECT_EQ(starts_of(e), expect);
   EXPECT_EQ(ws.stats().windows_skipped, 2u);
   EXPECT_EQ(ws.stats().gaps, 1u);
   EXPECT_EQ(ws.stats().lost_samples, 10u);
@@ -118,14 +128,9 @@ TEST(WindowScheduler, StaggerHoldsTheWindowsBackAtTheStartAndAfterARestart) {
     EXPECT_EQ(pushed, 120u);
     EXPECT_EQ(probe.samples_to_next_window(), 50u);  // one hop after a window
   }
-  auto in = stream(0, 230);
-  const auto tail = stream(240, 600);  // samples 230..239 lost
-  in.insert(in.end(), tail.begin(), tail.end());
-  const auto e = run(ws, in);
-  std::vector<std::uint64_t> starts;
-  for (const auto& i : e.info) starts.push_back(i.first_index);
+  const auto e = run(ws, stream_losing_230_to_239());
   const std::vector<std::uint64_t> expect{20, 70, 120, 260, 310, 360, 410, 460};
-  EXPECT_EQ(starts, expect);
+  EXPECT_EQ(starts_of(e), expect);
   // 20 held back at the start, 20 after the restart, and the 60 under way at the gap.
   EXPECT_EQ(ws.stats().samples_discarded, 20u + 20u + 60u);
 

@@ -258,6 +258,28 @@ TEST(CounterCardPlugin, ReplaysACountFileFastAndInRealTime) {
     EXPECT_LT(std::abs(static_cast<double>(static_cast<std::int64_t>(v.back().timestamp_ns) - now_ns)), 0.1e9);
     EXPECT_EQ(v.back().timestamp_ns - v.front().timestamp_ns, 799ULL * 18000ULL * 1000ULL / 80ULL);
   }
+  {
+    // Four times faster: as if the shaft turned four times faster (the clock the host sees is
+    // 320 MHz, so IAS by eq. 40 is four times higher too), paced at that speed.
+    SourceInstance s = make("counter_card",
+                            {{"path", file.string()}, {"mode", "file"}, {"replay", "realtime"}, {"speed_factor", 4}});
+    EXPECT_DOUBLE_EQ(s.channels()[0].counter_clock_hz, 320e6);
+    ASSERT_EQ(s.start(), TORSION_SOURCE_OK);
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto v = read_n(s, 10000, 5s);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_EQ(v.size(), 800U);
+    EXPECT_GT(wall, 0.04);
+    EXPECT_LT(wall, 0.3);
+    EXPECT_EQ(v.back().timestamp_ns - v.front().timestamp_ns, 799ULL * 18000ULL * 1000ULL / 320ULL);
+  }
+  try {
+    (void)make("counter_card", {{"path", "/dev/null"}, {"mode", "device"}, {"speed_factor", 2}});
+    FAIL();
+  } catch (const PluginError& e) {
+    ASSERT_EQ(e.problems().size(), 1U);
+    EXPECT_EQ(e.problems()[0].pointer, "/sources/0/options/speed_factor");
+  }
   try {
     (void)make("counter_card", {{"path", (dir / "absent").string()}});
     FAIL();

@@ -182,6 +182,12 @@ TEST_F(SignalMessages, MatDimensionsBeyondTheVariablesBytesAreRefusedBeforeMatio
   std::ofstream(longer, std::ios::binary) << vector;
   const std::string el = error_of(longer);
   EXPECT_NE(el.find(": variable 'x' is damaged: it declares 100000 elements in "), std::string::npos) << el;
+  // Followed by an element the layout walk does not know (a packed small element at the top
+  // level): the variable walked before it is still refused (fuzz_signal_file, 45 GB asked).
+  const fs::path odd = dir_ / "odd-tail.mat";
+  std::ofstream(odd, std::ios::binary) << vector << std::string("\0\0\x07\0\0\0\0\0", 8);
+  const std::string eo = error_of(odd);
+  EXPECT_NE(eo.find(": variable 'x' is damaged: it declares 100000 elements in "), std::string::npos) << eo;
 }
 
 // Raw float32 is read by the file's size: a FIFO has none, and file_size's bare "filesystem
