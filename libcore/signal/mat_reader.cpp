@@ -12,6 +12,7 @@
 #include <vector>
 
 #include <matio.h>
+#include <zlib.h>
 
 #include "signal/signal_reader.hpp"
 
@@ -169,10 +170,11 @@ struct Mat5Layout {
   std::uint64_t missing = 0;  // bytes the last element declares beyond the end of the file; 0: intact
   std::string damaged;        // a sub-element larger than its variable: what and where; "": none
   std::vector<std::string> variable_damage;  // per element in file order: why it cannot be read; "": none
+  bool level5 = false;        // the 128-byte header says level 5 (or 7.3): matio will not try level 4
 };
 
 // Data types of level-5 elements (MAT-File Format, table 1-1).
-constexpr std::uint32_t kMiInt8 = 1, kMiInt32 = 5, kMiUint32 = 6, kMiMatrix = 14, kMiCompressed = 15;
+constexpr std::uint32_t kMiInt8 = 1, kMiInt32 = 5, kMiMatrix = 14, kMiCompressed = 15;
 
 // The sub-elements of an uncompressed variable (miMATRIX) at [begin, end), as far as the file
 // holds them, and of the variables nested in it (struct fields, cell elements). matio allocates
@@ -190,21 +192,56 @@ struct Mat5Damage {
   std::string variable;
 };
 
+// Where the walk below reads: the file itself, or the inflated opening of a compressed variable.
+// read(at, out, n): false when fewer than n bytes are there.
+class Mat5Bytes {
+ public:
+  explicit Mat5Bytes(std::ifstream& f, std::uint64_t size) : f_(&f), size_(size) {}
+  explicit Mat5Bytes(const std::vector<unsigned char>& b) : b_(&b), size_(b.size()) {}
+  [[nodiscard]] std::uint64_t size() const noexcept { return size_; }
+  bool read(std::uint64_t at, unsigned char* out, std::size_t n) {
+    if (b_ != nullptr) {
+      if (at > size_ || n > size_ - at) return false;
+      std::copy_n(b_->begin() + static_cast<std::ptrdiff_t>(at), n, out);
+      return true;
+    }
+    f_->clear();
+    f_->seekg(static_cast<std::streamoff>(at));
+    return static_cast<bool>(f_->read(reinterpret_cast<char*>(out), static_cast<std::streamsize>(n)));
+  }
+
+ private:
+  std::ifstream* f_ = nullptr;
+  const std::vector<unsigned char>* b_ = nullptr;
+  std::uint64_t size_;
+};
+
 template <class U32>
 class Mat5MatrixCheck {
  public:
-  Mat5MatrixCheck(std::ifstream& f, std::uint64_t size, const U32& u32) : f_(f), size_(size), u32_(u32) {}
+  Mat5MatrixCheck(Mat5Bytes bytes, const U32& u32) : bytes_(bytes), size_(bytes.size()), u32_(u32) {}
 
   // What is wrong with the variable at [begin, end) and everything nested in it; empty: sound.
   Mat5Damage check(std::uint64_t begin, std::uint64_t end, int depth) {
     if (depth > kMaxDepth)
       return {"variables nested more than " + std::to_string(kMaxDepth) + " deep at byte " + std::to_string(begin), ""};
+    // matio reads the array flags, dimensions and name whatever size the variable declares; only
+    // a struct field or cell element may be empty (0 bytes: as matio writes a missing one).
+    if ((depth == 0 || end - begin > 0) && end - begin < kMinMatrixBytes)
+      return {"the variable at byte " + std::to_string(begin - 8) + " declares " + std::to_string(end - begin) +
+                  " bytes, too few for its array flags, dimensions and name (" + std::to_string(kMinMatrixBytes) + ")",
+              ""};
     Header h;
     std::size_t index = 0;
+    std::string nested;  // the first variable-level damage found in a nested variable
     for (std::uint64_t at = begin; at + 8 <= std::min(end, size_);) {
       unsigned char tag[8];
-      if (!read_at(at, tag, sizeof tag)) return {};
+      if (!read_at(at, tag, sizeof tag)) break;
       const std::uint32_t type = u32_(tag);
+      if ((type >> 16) > 4)  // matio takes the upper half as the byte count either way
+        return {"a small element at byte " + std::to_string(at) + " declares " + std::to_string(type >> 16) +
+                    " bytes (at most 4 fit in its tag)",
+                ""};
       if ((type >> 16) != 0) {  // a small element: up to 4 bytes of data packed into its tag
         if (index == 3 && (type & 0xFFFF) == kMiInt32) h.field_name_length = u32_(tag + 4);
         at += 8;
@@ -218,16 +255,26 @@ class Mat5MatrixCheck {
                     " bytes, more than its variable's " + std::to_string(end - begin),
                 ""};
       if (std::string e = note(h, index, at, type, bytes); !e.empty()) return {e, ""};
-      if (type == kMiMatrix)
-        if (Mat5Damage d = check(at + 8, sub_end, depth + 1); !d.file.empty() || !d.variable.empty()) return d;
+      if (type == kMiMatrix) {  // nested: damage that stops the listing wins over the variable's own
+        Mat5Damage d = check(at + 8, sub_end, depth + 1);
+        if (!d.file.empty()) return d;
+        if (nested.empty()) nested = d.variable;
+      }
       at = (sub_end + 7) / 8 * 8;
       ++index;
     }
-    return {"", elements_fit(h, begin, end, depth)};
+    if (elements_fit(h, begin, end)) return {"", nested};
+    // matio allocates a cell's or struct's table of elements (and fields) while it lists the
+    // variables, a numeric array's data only when that variable is read.
+    if (h.cls == kCell || h.cls == kStruct)
+      return {"the variable at byte " + std::to_string(begin - 8) + " declares " + too_many(h, begin, end), ""};
+    return {"", (depth == 0 ? std::string("it") : "a variable in it at byte " + std::to_string(begin - 8)) +
+                    " declares " + too_many(h, begin, end)};
   }
 
  private:
   static constexpr int kMaxDepth = 16;
+  static constexpr std::uint64_t kMinMatrixBytes = 16 + 16 + 8;  // flags, 2 dimensions, a short name
   enum : std::uint32_t { kCell = 1, kStruct = 2, kObject = 3, kChar = 4, kSparse = 5, kLastNumeric = 15 };
 
   // What the first sub-elements say: array flags (class), dimensions, and for a struct its field
@@ -240,17 +287,16 @@ class Mat5MatrixCheck {
     std::uint64_t field_names_bytes = 0;
   };
 
-  bool read_at(std::uint64_t at, unsigned char* out, std::size_t n) {
-    f_.clear();
-    f_.seekg(static_cast<std::streamoff>(at));
-    return static_cast<bool>(f_.read(reinterpret_cast<char*>(out), static_cast<std::streamsize>(n)));
-  }
+  bool read_at(std::uint64_t at, unsigned char* out, std::size_t n) { return bytes_.read(at, out, n); }
 
   std::string note(Header& h, std::size_t index, std::uint64_t at, std::uint32_t type, std::uint32_t bytes) {
-    if (index == 0 && type == kMiUint32 && bytes >= 8) {
+    if (index == 0) {  // the array flags: matio takes the class from them whatever the tag declares
+      // and reads the dimensions right after 8 bytes of them, as the format has them
+      if (bytes != 8)
+        return "the array flags at byte " + std::to_string(at) + " declare " + std::to_string(bytes) + " bytes, not 8";
       unsigned char flags[4];
       if (read_at(at + 8, flags, sizeof flags)) h.cls = u32_(flags) & 0xFF;
-    } else if (index == 1 && type == kMiInt32) {
+    } else if (index == 1) {  // the dimensions: matio reads them as int32 whatever the tag's type
       if (bytes > 4 * 64) return "the dimensions at byte " + std::to_string(at) + " have more than 64 entries";
       std::vector<unsigned char> dims(bytes);
       if (!read_at(at + 8, dims.data(), dims.size())) return "";
@@ -271,33 +317,80 @@ class Mat5MatrixCheck {
   }
 
   // Bytes the declared elements need at the least, against the variable's own.
-  std::string elements_fit(const Header& h, std::uint64_t begin, std::uint64_t end, int depth) const {
-    if (!h.elements) return "";
+  bool elements_fit(const Header& h, std::uint64_t begin, std::uint64_t end) const {
+    if (!h.elements) return true;
     std::uint64_t per_element = 0;
     if (h.cls == kCell) {
       per_element = 8;
     } else if (h.cls == kStruct) {
       const std::uint64_t fields = h.field_name_length == 0 ? 0 : h.field_names_bytes / h.field_name_length;
-      if (__builtin_mul_overflow(fields, std::uint64_t{8}, &per_element)) return too_many(h, begin, end, depth);
-    } else if (h.cls == kChar || (h.cls > kSparse && h.cls <= kLastNumeric)) {
-      per_element = 1;
+      if (__builtin_mul_overflow(fields, std::uint64_t{8}, &per_element)) return false;
+    } else if (h.cls != kObject && h.cls != kSparse && h.cls <= kLastNumeric) {
+      per_element = 1;  // char, numeric, and a class byte matio does not know (it reads it as numeric)
     }
     std::uint64_t need = 0;
-    if (h.overflow || __builtin_mul_overflow(*h.elements, per_element, &need) || need > end - begin)
-      return too_many(h, begin, end, depth);
-    return "";
+    return !(h.overflow || __builtin_mul_overflow(*h.elements, per_element, &need) || need > end - begin);
   }
 
-  static std::string too_many(const Header& h, std::uint64_t begin, std::uint64_t end, int depth) {
-    return (depth == 0 ? std::string("it") : "a variable in it at byte " + std::to_string(begin - 8)) +
-           " declares " + (h.overflow ? std::string("more than 2^64") : std::to_string(*h.elements)) +
-           " elements in " + std::to_string(end - begin) + " bytes";
+  static std::string too_many(const Header& h, std::uint64_t begin, std::uint64_t end) {
+    return (h.overflow ? std::string("more than 2^64") : std::to_string(*h.elements)) + " elements in " +
+           std::to_string(end - begin) + " bytes";
   }
 
-  std::ifstream& f_;
+  Mat5Bytes bytes_;
   std::uint64_t size_;
   const U32& u32_;
 };
+
+// A compressed variable (miCOMPRESSED) at [begin, end). Its opening (up to kInflated bytes) is
+// inflated and walked as an uncompressed one is, and deflate inflates at most 1032 bytes from
+// one, which bounds what the variable can declare: a struct inflating to 72 bytes that declared
+// 4e8 bytes of field names, or a cell declaring 10^8 elements in 249 compressed bytes, made matio
+// allocate a record per field or element while listing the variables (fuzz_signal_file).
+template <class U32>
+Mat5Damage check_compressed(std::ifstream& f, std::uint64_t begin, std::uint64_t end, std::uint64_t size,
+                            const U32& u32) {
+  constexpr std::uint64_t kDeflateMaxRatio = 1032;
+  constexpr std::size_t kInflated = 64 * 1024;
+  std::vector<unsigned char> in(static_cast<std::size_t>(std::min<std::uint64_t>(std::min(end, size) - begin, kInflated)));
+  f.clear();
+  f.seekg(static_cast<std::streamoff>(begin));
+  if (in.empty() || !f.read(reinterpret_cast<char*>(in.data()), static_cast<std::streamsize>(in.size()))) return {};
+  std::vector<unsigned char> out(kInflated);
+  z_stream z{};
+  if (inflateInit(&z) != Z_OK) return {};
+  z.next_in = in.data();
+  z.avail_in = static_cast<uInt>(in.size());
+  z.next_out = out.data();
+  z.avail_out = static_cast<uInt>(out.size());
+  (void)inflate(&z, Z_SYNC_FLUSH);  // what inflates before an error or the end of what was read
+  out.resize(out.size() - z.avail_out);
+  inflateEnd(&z);
+  const std::string where = "the compressed variable at byte " + std::to_string(begin - 8);
+  // matio inflates on past the element's end when its bytes run out, into whatever follows: a
+  // whole element must inflate to its variable's tag and header (or to all of the buffer).
+  const bool whole = end <= size && end - begin <= in.size();
+  if (out.size() < 8) {
+    if (!whole) return {};
+    return {where + " inflates to " + std::to_string(out.size()) + " bytes, not to a variable", ""};
+  }
+  if (u32(out.data()) != kMiMatrix) return {};  // left to matio
+  const std::uint64_t declared = u32(out.data() + 4);
+  if (declared > (end - begin) * kDeflateMaxRatio)
+    return {where + " declares " + std::to_string(declared) + " bytes, more than its " + std::to_string(end - begin) +
+                " compressed bytes can inflate to",
+            ""};
+  if (whole && out.size() < std::min<std::uint64_t>(8 + declared, kInflated))
+    return {where + " inflates to " + std::to_string(out.size()) + " bytes, short of the " +
+                std::to_string(8 + declared) + " its variable declares",
+            ""};
+  // matio reads a compressed struct's fields whole while it lists the variables (it cannot come
+  // back into the stream later), so any damage in one stops the listing: the file is refused.
+  const Mat5Damage d = Mat5MatrixCheck(Mat5Bytes(out), u32).check(8, 8 + declared, 0);
+  const std::string& what = d.file.empty() ? d.variable : d.file;
+  if (what.empty()) return {};
+  return {where + ", inflated: " + (what.rfind("it ", 0) == 0 ? "the variable at byte 0" + what.substr(2) : what), ""};
+}
 
 Mat5Layout mat5_layout(const std::string& path) {
   Mat5Layout l;
@@ -313,6 +406,7 @@ Mat5Layout mat5_layout(const std::string& path) {
   } else if (!(h[126] == 'I' && h[127] == 'M')) {
     return l;
   }
+  l.level5 = true;
   const auto u32 = [big_endian](const unsigned char* c) {
     const auto b = [c](int i) { return static_cast<std::uint32_t>(c[i]); };
     return big_endian ? (b(0) << 24 | b(1) << 16 | b(2) << 8 | b(3))
@@ -337,7 +431,8 @@ Mat5Layout mat5_layout(const std::string& path) {
     if ((type >> 16) != 0) return unknown();
     const std::uint64_t end = at + 8 + u32(tag + 4);
     Mat5Damage d;
-    if (type == kMiMatrix) d = Mat5MatrixCheck(f, size, u32).check(at + 8, end, 0);
+    if (type == kMiMatrix) d = Mat5MatrixCheck(Mat5Bytes(f, size), u32).check(at + 8, end, 0);
+    if (type == kMiCompressed) d = check_compressed(f, at + 8, end, size, u32);
     l.damaged = d.file;
     l.variable_damage.push_back(d.variable);
     if (!l.damaged.empty()) return l;
@@ -350,6 +445,49 @@ Mat5Layout mat5_layout(const std::string& path) {
   }
   if (at < size) l.missing = at + 8 - size;  // cut inside a tag
   return l;
+}
+
+// A file without a level-5 header is what matio then tries as a level-4 file: variables of a
+// 20-byte header (type M·1000 + O·100 + P·10 + T, rows, columns, imaginary flag, name length),
+// the name, then rows × columns elements of precision P (twice with the imaginary flag). matio
+// allocates the name length and the elements as the header says: a 229-byte file made it ask
+// for 1.7 GB. Each variable must fit in the file. The byte order is the one whose type field
+// reads as a level-4 type (< 5000), as matio tells it. "": nothing wrong, or not level 4 at all.
+std::string mat4_damage(const std::string& path) {
+  std::error_code ec;
+  const std::uint64_t size = std::filesystem::file_size(path, ec);
+  std::ifstream f(path, std::ios::binary);
+  if (ec || !f) return "";
+  std::uint64_t at = 0;
+  while (at + 20 <= size) {
+    unsigned char h[20];
+    f.seekg(static_cast<std::streamoff>(at));
+    if (!f.read(reinterpret_cast<char*>(h), sizeof h)) return "";
+    const auto le = [&h](int i) {
+      return static_cast<std::uint32_t>(h[i]) | static_cast<std::uint32_t>(h[i + 1]) << 8 |
+             static_cast<std::uint32_t>(h[i + 2]) << 16 | static_cast<std::uint32_t>(h[i + 3]) << 24;
+    };
+    const auto be = [&h](int i) {
+      return static_cast<std::uint32_t>(h[i]) << 24 | static_cast<std::uint32_t>(h[i + 1]) << 16 |
+             static_cast<std::uint32_t>(h[i + 2]) << 8 | static_cast<std::uint32_t>(h[i + 3]);
+    };
+    const bool little = le(0) < 5000;
+    const auto u = [&](int i) { return little ? le(i) : be(i); };
+    const std::uint32_t type = u(0);
+    if (type >= 5000) return "";  // not a level-4 variable: matio refuses the file itself
+    static constexpr std::uint64_t kPrecisionBytes[] = {8, 4, 4, 2, 2, 1};
+    const std::uint32_t precision = type / 10 % 10;
+    const std::uint64_t element = precision < 6 ? kPrecisionBytes[precision] : 8;
+    std::uint64_t data = 0;
+    const bool overflow = __builtin_mul_overflow(std::uint64_t{u(4)} * u(8), element * (u(12) != 0 ? 2 : 1), &data);
+    const std::uint64_t need = 20 + std::uint64_t{u(16)} + data;
+    if (overflow || need > size - at)
+      return "as a level-4 MATLAB file its variable at byte " + std::to_string(at) + " declares " +
+             (overflow ? std::string("more than 2^64") : std::to_string(need)) + " bytes, more than the " +
+             std::to_string(size - at) + " left in the file";
+    at += need;
+  }
+  return "";
 }
 
 // The variables' names for a message; a variable matio lists without a name is a damaged element.
@@ -531,6 +669,8 @@ Signal read_mat(const std::string& path, const ReadOptions& o) {
   // signal is then read, with truncated set). Any failure on a cut file says it looks truncated.
   const Mat5Layout layout = mat5_layout(path);
   if (!layout.damaged.empty()) throw SignalError(path, "is a damaged MATLAB file: " + layout.damaged);
+  if (!layout.level5)
+    if (const std::string why = mat4_damage(path); !why.empty()) throw SignalError(path, "is damaged: " + why);
   MatPtr mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
   if (!mat) throw SignalError(path, "not a readable MATLAB .mat file");
   const std::vector<VarInfo> vars = list_variables(mat.get());

@@ -6,4 +6,4 @@ torsion_add_gtest(test_signal_limits SOURCES test_signal_limits.cpp
                   LIBS torsion::signal PkgConfig::SNDFILE PkgConfig::MATIO)
 # Messages for bad signal files (issue 13, item 6).
 torsion_add_gtest(test_signal_messages SOURCES test_signal_messages.cpp
-                  LIBS torsion::signal PkgConfig::MATIO)
+                  LIBS torsion::signal PkgConfig::MATIO ZLIB::ZLIB)

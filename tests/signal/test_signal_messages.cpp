@@ -14,6 +14,7 @@
 #include <vector>
 
 #include <matio.h>
+#include <zlib.h>
 
 #include "signal/signal_reader.hpp"
 
@@ -175,6 +176,17 @@ TEST_F(SignalMessages, MatDimensionsBeyondTheVariablesBytesAreRefusedBeforeMatio
   EXPECT_EQ(ef.rfind(huge.string() + ": variable 'rec' is damaged: a variable in it at byte ", 0), 0u) << ef;
   EXPECT_NE(ef.find(" declares 224524672438370304 elements in 848 bytes"), std::string::npos) << ef;
 
+  // The struct's own dimensions: matio allocates its table of fields x elements while it lists
+  // the variables (5.3e14 bytes asked, fuzz_signal_file), so the file is refused whole.
+  std::string table = write_mat_struct(field, 100);
+  ASSERT_TRUE(patch_dims(table, 1, 0x49520001u, 0x4646u));
+  const fs::path wide = dir_ / "wide-struct.mat";
+  std::ofstream(wide, std::ios::binary) << table;
+  const std::string ew = error_of(wide, o);
+  EXPECT_EQ(ew, wide.string() + ": is a damaged MATLAB file: the variable at byte 128 declares 22129691870790 "
+                                "elements in " + std::to_string(table.size() - 136) + " bytes")
+      << ew;
+
   const fs::path top = dir_ / "x.mat";
   std::string vector = write_mat(top, 100);
   ASSERT_TRUE(patch_dims(vector, 100, 100000, 1));
@@ -188,6 +200,77 @@ TEST_F(SignalMessages, MatDimensionsBeyondTheVariablesBytesAreRefusedBeforeMatio
   std::ofstream(odd, std::ios::binary) << vector << std::string("\0\0\x07\0\0\0\0\0", 8);
   const std::string eo = error_of(odd);
   EXPECT_NE(eo.find(": variable 'x' is damaged: it declares 100000 elements in "), std::string::npos) << eo;
+}
+
+// A level-5 .mat holding `matrix` (an miMATRIX element) as its one compressed variable.
+std::string compressed_mat(const std::string& matrix) {
+  uLongf packed_size = compressBound(static_cast<uLong>(matrix.size()));
+  std::string packed(packed_size, '\0');
+  if (compress(reinterpret_cast<Bytef*>(packed.data()), &packed_size, reinterpret_cast<const Bytef*>(matrix.data()),
+               static_cast<uLong>(matrix.size())) != Z_OK)
+    return "";
+  packed.resize(packed_size);
+  std::string file(116, ' ');
+  file.replace(0, 10, "MATLAB 5.0");
+  file += std::string(8, '\0');
+  put16(file, 0x0100), file += "IM";
+  put32(file, 15), put32(file, static_cast<std::uint32_t>(packed.size()));
+  return file + packed;
+}
+
+// A compressed cell declaring 10^8 elements: matio made an element record for each while listing
+// the variables (fuzz_signal_file, out of memory). The opening of a compressed variable is
+// inflated and checked as an uncompressed one is, and deflate inflates at most 1032 bytes from
+// one, which bounds the size it may declare: both refused before matio lists the file.
+TEST_F(SignalMessages, CompressedVariablesDeclaringMoreThanTheyHoldAreRefused) {
+  const auto cell = [](std::uint32_t declared) {  // flags (class 1: cell), dims 10^8 x 1, name "c"
+    std::string m;
+    put32(m, 14), put32(m, declared);
+    put32(m, 6), put32(m, 8), put32(m, 1), put32(m, 0);
+    put32(m, 5), put32(m, 8), put32(m, 100000000), put32(m, 1);
+    put32(m, 1), put32(m, 1), m += std::string("c\0\0\0\0\0\0\0", 8);
+    return m;
+  };
+  const fs::path p = dir_ / "cell.mat";
+  std::ofstream(p, std::ios::binary) << compressed_mat(cell(48));
+  EXPECT_EQ(error_of(p), p.string() + ": is a damaged MATLAB file: the compressed variable at byte 128, inflated: "
+                                      "the variable at byte 0 declares 100000000 elements in 48 bytes");
+  const std::string liar = compressed_mat(cell(0xF0000000u));
+  const fs::path q = dir_ / "liar.mat";
+  std::ofstream(q, std::ios::binary) << liar;
+  EXPECT_EQ(error_of(q), q.string() + ": is a damaged MATLAB file: the compressed variable at byte 128 declares "
+                                      "4026531840 bytes, more than its " + std::to_string(liar.size() - 136) +
+                                      " compressed bytes can inflate to");
+}
+
+// Without a level-5 header matio tries the file as level 4 and allocates the name length and the
+// elements its 20-byte header declares (1.7 GB asked by a 229-byte file, fuzz_signal_file).
+TEST_F(SignalMessages, Level4MatDeclaringMoreThanTheFileHoldsIsRefused) {
+  const fs::path p = dir_ / "v4.mat";
+  {
+    mat_t* mat = Mat_CreateVer(p.c_str(), nullptr, MAT_FT_MAT4);
+    ASSERT_NE(mat, nullptr);
+    std::vector<double> v(100, 1.0);
+    size_t dims[2] = {v.size(), 1};
+    matvar_t* m = Mat_VarCreate("x", MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, v.data(), 0);
+    Mat_VarWrite(mat, m, MAT_COMPRESSION_NONE);
+    Mat_VarFree(m);
+    Mat_Close(mat);
+  }
+  EXPECT_EQ(error_of(p), "") << "an intact level-4 file reads";
+  std::string bytes;
+  {
+    std::ifstream in(p, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  ASSERT_EQ(bytes.size(), 20u + 2u + 800u);
+  std::string named = bytes.substr(0, 16);
+  put32(named, 1714246721u);  // the name length
+  named += bytes.substr(20);
+  const fs::path bad = dir_ / "v4-name.mat";
+  std::ofstream(bad, std::ios::binary) << named;
+  EXPECT_EQ(error_of(bad), bad.string() + ": is damaged: as a level-4 MATLAB file its variable at byte 0 declares "
+                                          "1714247541 bytes, more than the 822 left in the file");
 }
 
 // Raw float32 is read by the file's size: a FIFO has none, and file_size's bare "filesystem
