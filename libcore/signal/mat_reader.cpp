@@ -178,15 +178,17 @@ constexpr std::uint32_t kMiInt8 = 1, kMiInt32 = 5, kMiMatrix = 14, kMiCompressed
 
 // The sub-elements of an uncompressed variable (miMATRIX) at [begin, end), as far as the file
 // holds them, and of the variables nested in it (struct fields, cell elements). matio allocates
-// what a tag or the dimensions declare before it reads a byte, so damage is found here, before
-// matio sees it (fuzz_signal_file, docs/fuzzing.md):
-// - every sub-element must fit in its variable: matio allocates a dimensions or name tag while
-//   it merely lists the variables, so such a file is refused whole (`file`);
-// - the dimensions must not declare more elements than the variable's bytes can carry: at least
-//   one byte per element of a numeric or char array (the smallest stored type, miINT8), a tag of
-//   8 bytes per cell element and per struct element and field. matio allocates the elements
-//   when it reads the variable (a struct field declaring 2e17 elements in 56 bytes made it ask
-//   for 4.5e17 bytes), so only that variable is refused (`variable`); the others still read.
+// what a tag or the dimensions declare before it reads a byte, and it reads a variable's array
+// flags, dimensions and name in their fixed order whatever sizes the tags declare; so damage is
+// found here, before matio sees it (fuzz_signal_file, docs/fuzzing.md):
+// - what matio would allocate while it merely lists the variables refuses the file (`file`): a
+//   sub-element larger than its variable, a small element of more than 4 bytes, array flags other
+//   than 8 bytes, a top-level variable too short for its header, and a cell or struct declaring
+//   more elements (or fields) than a tag of 8 bytes each would fill;
+// - a numeric or char array declaring more elements than its bytes carry at one byte each (the
+//   smallest stored type, miINT8): matio allocates them when it reads that variable (a struct
+//   field declaring 2e17 elements in 56 bytes made it ask for 4.5e17 bytes), so only that
+//   variable is refused (`variable`); the others still read.
 struct Mat5Damage {
   std::string file;
   std::string variable;
@@ -275,7 +277,7 @@ class Mat5MatrixCheck {
  private:
   static constexpr int kMaxDepth = 16;
   static constexpr std::uint64_t kMinMatrixBytes = 16 + 16 + 8;  // flags, 2 dimensions, a short name
-  enum : std::uint32_t { kCell = 1, kStruct = 2, kObject = 3, kChar = 4, kSparse = 5, kLastNumeric = 15 };
+  enum : std::uint32_t { kCell = 1, kStruct = 2, kObject = 3, kSparse = 5, kLastNumeric = 15 };
 
   // What the first sub-elements say: array flags (class), dimensions, and for a struct its field
   // name length (a small element) and the field names.
