@@ -173,6 +173,12 @@ struct Mat5Layout {
   bool level5 = false;        // the 128-byte header says level 5 (or 7.3): matio will not try level 4
 };
 
+// A 32-bit field of a MAT file in its byte order.
+std::uint32_t mat_u32(const unsigned char* c, bool big_endian) noexcept {
+  const auto b = [c](int i) { return static_cast<std::uint32_t>(c[i]); };
+  return big_endian ? (b(0) << 24 | b(1) << 16 | b(2) << 8 | b(3)) : (b(3) << 24 | b(2) << 16 | b(1) << 8 | b(0));
+}
+
 // Data types of level-5 elements (MAT-File Format, table 1-1).
 constexpr std::uint32_t kMiInt8 = 1, kMiInt32 = 5, kMiMatrix = 14, kMiCompressed = 15;
 
@@ -221,7 +227,10 @@ class Mat5Bytes {
 template <class U32>
 class Mat5MatrixCheck {
  public:
-  Mat5MatrixCheck(Mat5Bytes bytes, const U32& u32) : bytes_(bytes), size_(bytes.size()), u32_(u32) {}
+  // listing_reads_all: matio reads every part of these variables while it lists them (the
+  // inflated opening of a compressed one), so all damage in them is the file's.
+  Mat5MatrixCheck(Mat5Bytes bytes, const U32& u32, bool listing_reads_all = false)
+      : bytes_(bytes), size_(bytes.size()), u32_(u32), listing_reads_all_(listing_reads_all) {}
 
   // What is wrong with the variable at [begin, end) and everything nested in it; empty: sound.
   Mat5Damage check(std::uint64_t begin, std::uint64_t end, int depth) {
@@ -268,7 +277,7 @@ class Mat5MatrixCheck {
     if (elements_fit(h, begin, end)) return {"", nested};
     // matio allocates a cell's or struct's table of elements (and fields) while it lists the
     // variables, a numeric array's data only when that variable is read.
-    if (h.cls == kCell || h.cls == kStruct)
+    if (h.cls == kCell || h.cls == kStruct || listing_reads_all_)
       return {"the variable at byte " + std::to_string(begin - 8) + " declares " + too_many(h, begin, end), ""};
     return {"", (depth == 0 ? std::string("it") : "a variable in it at byte " + std::to_string(begin - 8)) +
                     " declares " + too_many(h, begin, end)};
@@ -342,6 +351,7 @@ class Mat5MatrixCheck {
   Mat5Bytes bytes_;
   std::uint64_t size_;
   const U32& u32_;
+  bool listing_reads_all_;
 };
 
 // A compressed variable (miCOMPRESSED) at [begin, end). Its opening (up to kInflated bytes) is
@@ -388,10 +398,9 @@ Mat5Damage check_compressed(std::ifstream& f, std::uint64_t begin, std::uint64_t
             ""};
   // matio reads a compressed struct's fields whole while it lists the variables (it cannot come
   // back into the stream later), so any damage in one stops the listing: the file is refused.
-  const Mat5Damage d = Mat5MatrixCheck(Mat5Bytes(out), u32).check(8, 8 + declared, 0);
-  const std::string& what = d.file.empty() ? d.variable : d.file;
-  if (what.empty()) return {};
-  return {where + ", inflated: " + (what.rfind("it ", 0) == 0 ? "the variable at byte 0" + what.substr(2) : what), ""};
+  const Mat5Damage d = Mat5MatrixCheck(Mat5Bytes(out), u32, true).check(8, 8 + declared, 0);
+  if (d.file.empty()) return {};
+  return {where + ", inflated: " + d.file, ""};
 }
 
 Mat5Layout mat5_layout(const std::string& path) {
@@ -409,11 +418,7 @@ Mat5Layout mat5_layout(const std::string& path) {
     return l;
   }
   l.level5 = true;
-  const auto u32 = [big_endian](const unsigned char* c) {
-    const auto b = [c](int i) { return static_cast<std::uint32_t>(c[i]); };
-    return big_endian ? (b(0) << 24 | b(1) << 16 | b(2) << 8 | b(3))
-                      : (b(3) << 24 | b(2) << 16 | b(1) << 8 | b(0));
-  };
+  const auto u32 = [big_endian](const unsigned char* c) { return mat_u32(c, big_endian); };
   const unsigned version = big_endian ? (h[124] << 8 | h[125]) : (h[125] << 8 | h[124]);
   if (version != 0x0100) return l;  // 7.3 (HDF5) or unknown: not walked
   std::uint64_t at = 128;
@@ -465,16 +470,8 @@ std::string mat4_damage(const std::string& path) {
     unsigned char h[20];
     f.seekg(static_cast<std::streamoff>(at));
     if (!f.read(reinterpret_cast<char*>(h), sizeof h)) return "";
-    const auto le = [&h](int i) {
-      return static_cast<std::uint32_t>(h[i]) | static_cast<std::uint32_t>(h[i + 1]) << 8 |
-             static_cast<std::uint32_t>(h[i + 2]) << 16 | static_cast<std::uint32_t>(h[i + 3]) << 24;
-    };
-    const auto be = [&h](int i) {
-      return static_cast<std::uint32_t>(h[i]) << 24 | static_cast<std::uint32_t>(h[i + 1]) << 16 |
-             static_cast<std::uint32_t>(h[i + 2]) << 8 | static_cast<std::uint32_t>(h[i + 3]);
-    };
-    const bool little = le(0) < 5000;
-    const auto u = [&](int i) { return little ? le(i) : be(i); };
+    const bool big_endian = mat_u32(h, false) >= 5000;
+    const auto u = [&](int i) { return mat_u32(h + i, big_endian); };
     const std::uint32_t type = u(0);
     if (type >= 5000) return "";  // not a level-4 variable: matio refuses the file itself
     static constexpr std::uint64_t kPrecisionBytes[] = {8, 4, 4, 2, 2, 1};
